@@ -1,0 +1,39 @@
+# One step of the pipeline per file; see README.md ("Where things are").
+set(PNPKIT_SOURCES
+  src/status.cpp
+  src/normalize.cpp
+  src/classify.cpp
+  src/quartic.cpp
+  src/polish_depths.cpp
+  src/p3p_depth_ratio.cpp
+  src/conversions.cpp
+  src/solve.cpp
+  src/theorem3.cpp
+  src/c_api.cpp
+)
+
+add_library(pnpkit_objects OBJECT ${PNPKIT_SOURCES})
+target_include_directories(pnpkit_objects
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(pnpkit_objects PUBLIC Eigen3::Eigen)
+target_compile_options(pnpkit_objects PRIVATE ${PNPKIT_WARNINGS} -ffp-contract=off)
+target_compile_definitions(pnpkit_objects PRIVATE PNPKIT_BUILDING)
+set_target_properties(pnpkit_objects PROPERTIES
+  POSITION_INDEPENDENT_CODE ON
+  CXX_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON)
+
+# The shared library exports the C ABI only; the static one also serves C++ users and the tests.
+add_library(pnpkit_shared SHARED $<TARGET_OBJECTS:pnpkit_objects>)
+add_library(pnpkit_static STATIC $<TARGET_OBJECTS:pnpkit_objects>)
+foreach(lib pnpkit_shared pnpkit_static)
+  target_include_directories(${lib} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(${lib} PUBLIC Eigen3::Eigen)
+  set_target_properties(${lib} PROPERTIES OUTPUT_NAME pnpkit)
+endforeach()
+set_target_properties(pnpkit_shared PROPERTIES
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR})
+add_library(pnpkit::pnpkit ALIAS pnpkit_shared)
+add_library(pnpkit::static ALIAS pnpkit_static)

@@ -1,0 +1,243 @@
+// pnpkit C++ API.
+//
+// Solves and classifies Perspective-n-Point problems following Wu & Hu, "PnP Problem Revisited"
+// (J. Math. Imaging and Vision, 2006). Notation follows the paper:
+//   M_i    control points, object frame
+//   m_i    image rays: normalized image points (last coordinate 1) or bearings as given
+//   x_i    depths,     x_i m_i = R M_i + t                       (3.2)
+//   X_i    distances,  X_i = |x_i| |m_i| = |O M_i|               (Result 1)
+//   d_ij   distances between control points, theta_ij ray angles
+// Three definitions (Section 2 and 3): distance-based (Def 1), rotation-based (Def 2, det R = +1)
+// and orthogonal-transformation-based (Def 3, det R = +-1).
+//
+// No function throws. Fallible calls return an Outcome that carries either a value or an Error
+// with a stable Status code and a message saying which input is wrong and why.
+#ifndef PNPKIT_PNPKIT_HPP
+#define PNPKIT_PNPKIT_HPP
+
+#include <Eigen/Core>
+
+#include <array>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "pnpkit/version.h"
+
+namespace pnpkit {
+
+using Vec2 = Eigen::Vector2d;
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+
+// ---------------------------------------------------------------------------------------------
+// Errors. The numbers are the C ABI's pnp_status_t; keep both in step.
+enum class Status : int {
+  ok = 0,
+  null_pointer = 1,              // a required pointer argument is NULL (C ABI only)
+  invalid_count = 2,             // n is not what the call needs
+  not_finite = 3,                // a NaN or an infinity in the input
+  invalid_intrinsics = 4,        // fx or fy not positive
+  invalid_tolerance = 5,         // tolerance not positive or not finite
+  coincident_points = 6,         // two control points coincide
+  coincident_rays = 7,           // two image rays coincide or are antipodal
+  buffer_too_small = 8,          // a caller buffer cannot hold the result (C ABI only)
+  invalid_input = 9,             // wrong shape, wrong value, missing or conflicting fields
+  parse_error = 10,              // malformed JSON (JSON layer only)
+  degenerate_configuration = 11, // the configuration has no finite answer for this request
+  internal_error = 12,           // a bug: please report it
+};
+inline constexpr int kStatusCount = 13;
+
+// Stable lowercase identifier, e.g. "not_finite". Used as the JSON error code.
+const char* status_name(Status status);
+// One-line English description of the code.
+const char* status_description(Status status);
+
+struct Error {
+  Status status = Status::ok;
+  std::string message;
+};
+
+// A value or an error. Check ok() before reading value.
+template <class T>
+struct Outcome {
+  T value{};
+  Error error;
+  bool ok() const { return error.status == Status::ok; }
+  static Outcome failure(Status s, std::string message) {
+    Outcome o;
+    o.error = Error{s, std::move(message)};
+    return o;
+  }
+};
+
+// ---------------------------------------------------------------------------------------------
+// The problem.
+enum class ImageKind {
+  normalized,  // image_points in normalized coordinates (K = I)
+  pixels,      // image_points in pixels, with intrinsics
+  bearings,    // bearings: any non-zero ray direction; may point backwards
+};
+
+// K = [[fx, skew, cx], [0, fy, cy], [0, 0, 1]].
+struct Intrinsics {
+  double fx = 1, fy = 1, cx = 0, cy = 0, skew = 0;
+};
+
+struct Problem {
+  std::vector<Vec3> object_points;  // M_i
+  ImageKind image_kind = ImageKind::normalized;
+  std::vector<Vec2> image_points;   // normalized or pixels
+  std::vector<Vec3> bearings;       // bearings
+  Intrinsics intrinsics;            // pixels only
+};
+
+// The distance-based definition posed directly: n x n matrices d_ij and theta_ij (radians).
+struct DistanceProblem {
+  Eigen::MatrixXd distances;
+  Eigen::MatrixXd ray_angles;
+};
+
+struct Options {
+  // Largest ray-angle residual (radians) at which a pose still counts as an exact solution.
+  // It is also the tolerance of every geometric equality the classification decides
+  // (perpendicular, collinear, coplanar, coincident), taken as a sine or cosine.
+  double tolerance = 1e-9;
+  bool distance = true;    // Def 1
+  bool rotation = true;    // Def 2
+  bool orthogonal = true;  // Def 3
+};
+
+// Rays m_i and distances d_ij: what every solver works on. Built once by normalize().
+struct Normalized {
+  int n = 0;
+  bool has_points = false;          // false for a DistanceProblem
+  std::vector<Vec3> object_points;  // M_i (empty without points)
+  std::vector<Vec3> rays;           // m_i as the user gave them (last coordinate 1 for images)
+  std::vector<Vec3> bearings;       // m_i / |m_i| (empty for a DistanceProblem)
+  Eigen::MatrixXd distances;        // d_ij
+  Eigen::MatrixXd cosines;          // cos theta_ij
+};
+
+// Validates the input and builds the rays and distances. Errors say which entry is wrong.
+Outcome<Normalized> normalize(const Problem& problem, const Options& options = {});
+Outcome<Normalized> normalize(const DistanceProblem& problem, const Options& options = {});
+
+// ---------------------------------------------------------------------------------------------
+// Classification.
+enum class PointConfiguration { general, collinear, coincident };
+enum class RayConfiguration { general, coplanar, coincident };
+// The P3P case of Section 5.1, in the user's labelling M1 M2 M3.
+enum class P3PCase { i = 1, ii = 2, iii = 3, iv = 4 };
+
+const char* point_configuration_name(PointConfiguration c);  // "general", ...
+const char* ray_configuration_name(RayConfiguration c);
+const char* case_name(P3PCase c);                             // "i", "ii", "iii", "iv"
+// The case's geometric meaning, e.g. "ray OM3 is perpendicular to M1M2".
+const char* case_meaning(P3PCase c);
+
+struct Configuration {
+  int n = 0;
+  PointConfiguration points = PointConfiguration::general;
+  RayConfiguration rays = RayConfiguration::general;
+  // Preconditions of the paper that fail here, in words a user understands.
+  std::vector<std::string> notes;
+};
+
+Configuration classify(const Normalized& problem, const Options& options = {});
+
+// ---------------------------------------------------------------------------------------------
+// Solutions.
+struct DistanceSolution {       // Def 1
+  std::vector<double> distances;  // X_i
+  double y2 = 0, y3 = 0;          // depth ratios x2/x1, x3/x1 (for the user's rays m_i)
+  double residual = 0;            // largest relative violation of (2.1)
+  P3PCase p3p_case = P3PCase::i;
+};
+
+struct PoseSolution {           // Def 2 and Def 3
+  Mat3 R = Mat3::Identity();
+  Vec3 t = Vec3::Zero();
+  Vec3 center = Vec3::Zero();     // O = -R^T t
+  std::vector<double> depths;     // x_i
+  std::vector<double> distances;  // X_i
+  double y2 = 0, y3 = 0;
+  double residual = 0;            // largest angle (radians) between m_i and R M_i + t
+  int det = 1;                    // +1 rotation, -1 reflection
+  int mirror_of = -1;             // index of the twin across plane M1M2M3, -1 if none
+  P3PCase p3p_case = P3PCase::i;
+};
+
+template <class S>
+struct SolutionSet {
+  bool requested = false;
+  std::optional<int> upper_bound;  // the paper's bound; empty where the set is infinite
+  std::vector<S> solutions;
+  int count() const { return static_cast<int>(solutions.size()); }
+};
+
+struct Result {
+  Configuration configuration;
+  SolutionSet<DistanceSolution> distance;
+  SolutionSet<PoseSolution> rotation;
+  SolutionSet<PoseSolution> orthogonal;
+};
+
+// Every solution under each requested definition. n must be 3 (P3P, Section 5.1).
+Outcome<Result> solve(const Problem& problem, const Options& options = {});
+Outcome<Result> solve(const DistanceProblem& problem, const Options& options = {});
+// The same, from an already normalized problem.
+Outcome<Result> solve(const Normalized& problem, const Options& options = {});
+
+// ---------------------------------------------------------------------------------------------
+// Conversions X <-> x <-> (R, t): Result 1 and the chain of Section 3.
+// rays are the m_i of the problem (Normalized::rays).
+std::vector<double> distances_from_depths(const std::vector<Vec3>& rays, const std::vector<double>& depths);
+std::vector<double> depths_from_distances(const std::vector<Vec3>& rays, const std::vector<double>& distances);
+// x_i from (3.2): the component of R M_i + t along m_i, divided by |m_i|^2.
+std::vector<double> depths_from_pose(const std::vector<Vec3>& object_points, const std::vector<Vec3>& rays,
+                                     const Mat3& R, const Vec3& t);
+// (R, t) with det R = +1 from depths of the first three points, by (3.5) mapped to the object
+// frame. Fails when M1 M2 M3 are collinear or a depth is zero.
+struct Pose {
+  Mat3 R = Mat3::Identity();
+  Vec3 t = Vec3::Zero();
+};
+Outcome<Pose> pose_from_depths(const std::vector<Vec3>& object_points, const std::vector<Vec3>& rays,
+                               const std::vector<double>& depths);
+// The Def 3 twin of a pose: its reflection across the plane M1M2M3 (Theorem 1, Remark 1).
+// R' = R H, t' = t + 2 (n.M1) R n, with H = I - 2 n n^T.
+Pose mirror_pose(const std::array<Vec3, 3>& triangle, const Pose& pose);
+// Largest angle (radians) between m_i and R M_i + t.
+double ray_angle_residual(const std::vector<Vec3>& object_points, const std::vector<Vec3>& rays,
+                          const Mat3& R, const Vec3& t);
+
+// ---------------------------------------------------------------------------------------------
+// Theorem 3: four solutions for any triangle (Section 4).
+struct Theorem3Construction {
+  int case_number = 1;                 // 1: no right angle, centre over the orthocentre
+                                       // 2: a right angle, centre over the altitude's foot
+  int right_angle_vertex = -1;         // 0, 1 or 2 in case 2
+  Vec3 foot = Vec3::Zero();            // G
+  Vec3 center = Vec3::Zero();          // O = G + h n
+  std::array<Vec3, 3> object_points;   // the triangle as given
+  Pose camera;                         // a camera at O looking at the triangle's centroid
+  std::array<Vec3, 3> bearings;        // R (M_i - O): what that camera sees
+  // The four constructed solutions, each as its distances X_i and its Def 2 pose.
+  // Case 1: the triangle, then M'_1, M'_2, M'_3 swung about the opposite sides (geometric).
+  // Case 2: the triangle, the right-angle vertex swung about the hypotenuse (geometric),
+  //         then the two found from the case (ii) deflated quadratic (algebraic).
+  std::vector<std::array<double, 3>> distances;
+  std::vector<Pose> poses;
+  int geometric_count = 0;             // how many of the four were built geometrically
+};
+
+// Fails (invalid_input) for collinear points, h = 0, or |h| too small for four positive
+// solutions; the message gives the smallest |h| that works where it is known in closed form.
+Outcome<Theorem3Construction> construct_theorem3(const std::array<Vec3, 3>& triangle, double height);
+
+}  // namespace pnpkit
+
+#endif

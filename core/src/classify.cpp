@@ -1,0 +1,101 @@
+#include "classify.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "geometry.hpp"
+
+namespace pnpkit {
+
+namespace detail {
+
+std::optional<std::pair<int, int>> coincident_points(const Normalized& p, double tolerance) {
+  const double scale = p.distances.maxCoeff();
+  for (int i = 0; i < p.n; ++i)
+    for (int j = i + 1; j < p.n; ++j)
+      if (p.distances(i, j) <= tolerance * scale) return std::make_pair(i, j);
+  return std::nullopt;
+}
+
+std::optional<std::pair<int, int>> coincident_rays(const Normalized& p, double tolerance) {
+  for (int i = 0; i < p.n; ++i)
+    for (int j = i + 1; j < p.n; ++j) {
+      const double c = p.cosines(i, j);
+      // sin theta from the bearings where there are some: accurate near 0 and pi.
+      const double s = p.bearings.empty() ? std::sqrt(std::max(0.0, 1 - c * c))
+                                          : p.bearings[i].cross(p.bearings[j]).norm();
+      if (s <= tolerance) return std::make_pair(i, j);
+    }
+  return std::nullopt;
+}
+
+}  // namespace detail
+
+namespace {
+
+std::string label(int i) { return "M" + std::to_string(i + 1); }
+
+// 2 area / (longest side)^2 of the first triangle, from its side lengths (Heron); negative when
+// the lengths violate the triangle inequality.
+double collinearity_from_distances(const Eigen::MatrixXd& d) {
+  const double a = d(0, 1), b = d(0, 2), c = d(1, 2);
+  const double sixteen_area2 = (a + b + c) * (-a + b + c) * (a - b + c) * (a + b - c);
+  const double longest = std::max({a, b, c});
+  const double s = std::sqrt(std::abs(sixteen_area2)) / (2 * longest * longest);
+  return sixteen_area2 < 0 ? -s : s;
+}
+
+}  // namespace
+
+Configuration classify(const Normalized& p, const Options& options) {
+  const double tol = options.tolerance;
+  Configuration c;
+  c.n = p.n;
+  if (p.n < 3) return c;
+
+  if (const auto pair = detail::coincident_points(p, tol)) {
+    c.points = PointConfiguration::coincident;
+    c.notes.push_back("Control points " + label(pair->first) + " and " + label(pair->second) +
+                      " coincide: they give one constraint where the problem needs two.");
+  } else {
+    const double measure = p.has_points
+                               ? geometry::collinearity(p.object_points[0], p.object_points[1], p.object_points[2])
+                               : collinearity_from_distances(p.distances);
+    if (measure < -tol) {
+      c.notes.push_back("The distances d12, d13, d23 violate the triangle inequality: no three points have them.");
+    } else if (std::abs(measure) <= tol) {
+      c.points = PointConfiguration::collinear;
+      c.notes.push_back(
+          "The control points are collinear. The paper assumes no three are (Section 2): the distances X_i are "
+          "still determined, but the pose can turn freely about the line (Theorem 6).");
+    }
+  }
+
+  if (const auto pair = detail::coincident_rays(p, tol)) {
+    c.rays = RayConfiguration::coincident;
+    const bool opposite = p.cosines(pair->first, pair->second) < 0;
+    c.notes.push_back("The image rays of " + label(pair->first) + " and " + label(pair->second) +
+                      (opposite ? " point in opposite directions" : " coincide") + ": the optical centre is on the line " +
+                      label(pair->first) + label(pair->second) + ".");
+  } else {
+    // The volume spanned by the unit rays: |det[b1 b2 b3]| = sqrt(det of their Gram matrix).
+    const Eigen::Matrix3d gram = p.cosines.topLeftCorner<3, 3>();
+    const double g = gram.determinant();
+    const double volume = p.bearings.empty()
+                              ? std::sqrt(std::abs(g))
+                              : std::abs(p.bearings[0].dot(p.bearings[1].cross(p.bearings[2])));
+    if (p.bearings.empty() && g < 0 && volume > tol) {
+      c.notes.push_back(
+          "The ray angles cannot be realized by three rays from one point: each angle must be at most the sum of "
+          "the other two, and all three at most 360 degrees.");
+    } else if (volume <= tol) {
+      c.rays = RayConfiguration::coplanar;
+      c.notes.push_back(
+          "The image rays are coplanar: the optical centre lies in the plane M1M2M3. The paper assumes it does not "
+          "(Section 2); each rotation solution's mirror twin then has the same optical centre.");
+    }
+  }
+  return c;
+}
+
+}  // namespace pnpkit

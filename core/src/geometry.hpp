@@ -1,0 +1,45 @@
+// Small geometric helpers shared by the pipeline steps.
+#ifndef PNPKIT_GEOMETRY_HPP
+#define PNPKIT_GEOMETRY_HPP
+
+#include <Eigen/Geometry>
+
+#include <array>
+#include <cmath>
+
+namespace pnpkit::geometry {
+
+// The angle between two vectors, accurate near 0 and pi.
+inline double angle_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+// Orthonormal frame of a triangle, as columns: e1 along P1P2, e2 in the plane towards P3,
+// e3 = e1 x e2. This is the frame of the paper's Fig. 1. Returns false when P1 P2 P3 are collinear.
+inline bool triangle_frame(const Eigen::Vector3d& p1, const Eigen::Vector3d& p2, const Eigen::Vector3d& p3,
+                           Eigen::Matrix3d& frame) {
+  const Eigen::Vector3d a = p2 - p1;
+  const Eigen::Vector3d b = p3 - p1;
+  const double la = a.norm();
+  if (!(la > 0)) return false;
+  const Eigen::Vector3d e1 = a / la;
+  const Eigen::Vector3d b_perp = b - e1.dot(b) * e1;
+  const double lb = b_perp.norm();
+  if (!(lb > 0)) return false;
+  frame.col(0) = e1;
+  frame.col(1) = b_perp / lb;
+  frame.col(2) = e1.cross(frame.col(1));
+  return true;
+}
+
+// Twice the triangle's area over its longest side squared: 0 for collinear points, and
+// invariant to scale. It is the sine-like measure the classification compares with tolerance.
+inline double collinearity(const Eigen::Vector3d& p1, const Eigen::Vector3d& p2, const Eigen::Vector3d& p3) {
+  const double longest2 = std::max({(p2 - p1).squaredNorm(), (p3 - p1).squaredNorm(), (p3 - p2).squaredNorm()});
+  if (!(longest2 > 0)) return 0;
+  return (p2 - p1).cross(p3 - p1).norm() / longest2;
+}
+
+}  // namespace pnpkit::geometry
+
+#endif

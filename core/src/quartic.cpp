@@ -1,0 +1,98 @@
+#include "quartic.hpp"
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace pnpkit::poly {
+
+namespace {
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+// A complex pair counts as a perturbed double real root when its imaginary part is within this
+// factor of sqrt(eps) of the root's magnitude: the perturbation of a double root under relative
+// coefficient errors eps is O(sqrt(eps)) (Wilkinson). Candidates are verified afterwards, so a
+// generous factor costs time, never correctness.
+const double kNearRealImag = 1e3 * std::sqrt(kEps);
+
+double derivative(const Quartic& c, double y) {
+  return ((4 * c[4] * y + 3 * c[3]) * y + 2 * c[2]) * y + c[1];
+}
+}  // namespace
+
+double evaluate(const Quartic& c, double y) { return (((c[4] * y + c[3]) * y + c[2]) * y + c[1]) * y + c[0]; }
+
+int quadratic_roots(double a, double b, double c, std::array<double, 2>& roots) {
+  const double scale = std::max({std::abs(a), std::abs(b), std::abs(c)});
+  if (scale == 0) return 0;
+  if (std::abs(a) <= kEps * scale) {
+    if (b == 0) return 0;
+    roots[0] = -c / b;
+    return 1;
+  }
+  const double disc = b * b - 4 * a * c;
+  if (disc < 0) {
+    // Near-real pair: |imag| = sqrt(-disc) / 2|a| relative to |real| = |b| / 2|a|.
+    if (std::sqrt(-disc) <= kNearRealImag * std::max(std::abs(b), std::abs(a))) {
+      roots[0] = -b / (2 * a);
+      return 1;
+    }
+    return 0;
+  }
+  const double q = -0.5 * (b + std::copysign(std::sqrt(disc), b));
+  roots[0] = q / a;
+  if (q == 0) return 1;  // b = c = 0: the double root 0
+  roots[1] = c / q;
+  return 2;
+}
+
+int real_roots(const Quartic& c, std::array<double, 4>& roots) {
+  double scale = 0;
+  for (double v : c) scale = std::max(scale, std::abs(v));
+  if (scale == 0 || !std::isfinite(scale)) return 0;
+  int degree = 4;
+  while (degree > 0 && std::abs(c[degree]) <= kEps * scale) --degree;
+  if (degree == 0) return 0;
+
+  // Companion matrix of the monic polynomial, in fixed-size storage.
+  using Companion = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4>;
+  Companion m = Companion::Zero(degree, degree);
+  for (int i = 1; i < degree; ++i) m(i, i - 1) = 1.0;
+  for (int i = 0; i < degree; ++i) m(i, degree - 1) = -c[i] / c[degree];
+  Eigen::EigenSolver<Companion> solver(m, /*computeEigenvectors=*/false);
+  if (solver.info() != Eigen::Success) return 0;
+
+  int count = 0;
+  const auto& ev = solver.eigenvalues();
+  for (int i = 0; i < degree; ++i) {
+    const double re = ev[i].real(), im = ev[i].imag();
+    if (std::abs(im) > kNearRealImag * std::max(1.0, std::abs(re))) continue;
+    // EigenSolver returns complex eigenvalues of a real matrix as conjugate pairs: keep one.
+    if (im < 0) continue;
+    // Newton polish on the polynomial itself; keep the better of the two values.
+    double y = re;
+    for (int it = 0; it < 3; ++it) {
+      const double f = evaluate(c, y), df = derivative(c, y);
+      if (df == 0) break;
+      const double next = y - f / df;
+      if (!std::isfinite(next) || std::abs(evaluate(c, next)) >= std::abs(f)) break;
+      y = next;
+    }
+    roots[count++] = y;
+  }
+  return count;
+}
+
+std::array<double, 3> deflate_double_root(const Quartic& c, double r) {
+  // Synthetic division by (y - r), twice; the remainders are dropped.
+  std::array<double, 4> q1{};
+  q1[3] = c[4];
+  for (int i = 3; i >= 1; --i) q1[i - 1] = c[i] + r * q1[i];
+  std::array<double, 3> q2{};
+  q2[2] = q1[3];
+  for (int i = 2; i >= 1; --i) q2[i - 1] = q1[i] + r * q2[i];
+  return q2;
+}
+
+}  // namespace pnpkit::poly
