@@ -8,11 +8,6 @@ namespace pnpkit::p3p {
 
 namespace {
 
-// (C1) divides by m3.u. Below this |cos(m3, u)| the quotient has lost most of its digits (near a
-// double root of E the root itself is only good to O(sqrt eps)), so both roots of the (C2)
-// quadratic are tried instead; Newton's method and the residual test then pick the solutions.
-constexpr double kNearCaseII = 1e-4;
-
 // The polynomials of (5.5) in y = y2, for unit rays.
 struct Elimination {
   const TripleData& q;
@@ -52,20 +47,18 @@ class Collector {
   void add(double y2, double y3, const Elimination& e) {
     if (!(y2 > 0) || !(y3 > 0)) return;
     const double x1 = q_.d12 / std::sqrt(e.u2(y2));
-    Eigen::Vector3d X = polish_distances(q_, Eigen::Vector3d(x1, y2 * x1, y3 * x1));
-    if (!(X.minCoeff() > 0)) return;
-    const double r = relative_residual(q_, X);
-    if (!(r <= tolerance_)) return;
+    const Polished p = polish_distances(q_, Eigen::Vector3d(x1, y2 * x1, y3 * x1));
+    if (!(p.X.minCoeff() > 0) || !(p.residual <= tolerance_)) return;
+    // Two candidates are one solution when they agree within tolerance, or within their
+    // estimated errors (Newton converges slowly near a double solution).
     for (int i = 0; i < count_; ++i) {
-      if ((X - X_[i]).cwiseAbs().maxCoeff() <= tolerance_ * X.cwiseAbs().maxCoeff()) {
-        if (r < residual_[i]) { X_[i] = X; residual_[i] = r; }
+      const double gap = (p.X - found_[i].X).cwiseAbs().maxCoeff();
+      if (gap <= tolerance_ * p.X.cwiseAbs().maxCoeff() + 2 * (p.error_estimate + found_[i].error_estimate)) {
+        if (p.residual < found_[i].residual) found_[i] = p;
         return;
       }
     }
-    if (count_ < kCapacity) {
-      X_[count_] = X;
-      residual_[count_++] = r;
-    }
+    if (count_ < kCapacity) found_[count_++] = p;
   }
 
   // Case (ii) (C2): both roots y3 of y3^2 - 2 c13 y3 + 1 - k|u|^2 = 0 at this y2.
@@ -75,28 +68,22 @@ class Collector {
     for (int i = 0; i < n; ++i) add(y2, y3[i], e);
   }
 
-  // Case (i) (C1): y3 = N / (m3.u), unless m3.u is too small for the division to be trusted.
-  void add_case_i(double y2, const Elimination& e) {
-    if (!(y2 > 0)) return;
-    const double s = e.m3u(y2);
-    if (std::abs(s) > kNearCaseII * std::sqrt(e.u2(y2)))
-      add(y2, e.N(y2) / s, e);
-    else
-      add_shared_ratio(y2, e);
-  }
+  // Case (i): a root y2 of E. Its y3 is a root of the same quadratic (|w|^2 = k|u|^2 at this y2);
+  // (C1) would pick one as N / (m3.u), but that quotient is 0/0 at case (ii) and loses digits
+  // near it and wherever the roots of E cluster. Both roots are polished instead, and the
+  // residual test keeps the solutions.
+  void add_case_i(double y2, const Elimination& e) { add_shared_ratio(y2, e); }
 
   DistanceSolutions result() const {
     // The bound is 4 (Theorem 1). Distinct candidates beyond it cannot all be solutions, so the
     // ones with the largest residual are dropped; with exact solutions this never triggers.
-    std::array<bool, kCapacity> keep{};
+    DistanceSolutions out;
     for (int i = 0; i < count_; ++i) {
       int better = 0;
-      for (int j = 0; j < count_; ++j) better += residual_[j] < residual_[i] || (residual_[j] == residual_[i] && j < i);
-      keep[i] = better < 4;
+      for (int j = 0; j < count_; ++j)
+        better += found_[j].residual < found_[i].residual || (found_[j].residual == found_[i].residual && j < i);
+      if (better < 4) out.X[out.count++] = found_[i].X;
     }
-    DistanceSolutions out;
-    for (int i = 0; i < count_; ++i)
-      if (keep[i]) out.X[out.count++] = X_[i];
     return out;
   }
 
@@ -105,8 +92,7 @@ class Collector {
   const TripleData& q_;
   double tolerance_;
   int count_ = 0;
-  std::array<Eigen::Vector3d, kCapacity> X_;
-  std::array<double, kCapacity> residual_{};
+  std::array<Polished, kCapacity> found_{};
 };
 
 double cos_angle_at_M1(const TripleData& q) {
@@ -146,7 +132,7 @@ DistanceSolutions solve_distances(const TripleData& q, double tolerance) {
   }
 
   std::array<double, 4> y2{};
-  const int n = poly::real_roots(E, y2);
+  const int n = poly::root_candidates(E, y2);
   for (int i = 0; i < n; ++i) collector.add_case_i(y2[i], e);
   return collector.result();
 }

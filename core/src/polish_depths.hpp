@@ -21,8 +21,15 @@ struct TripleData {
 // Largest relative violation of (2.1): max |f_ij| / d_ij^2.
 double relative_residual(const TripleData& data, const Eigen::Vector3d& X);
 
-// Newton steps from X (at most max_iterations); returns the iterate with the smallest residual.
-Eigen::Vector3d polish_distances(const TripleData& data, Eigen::Vector3d X, int max_iterations = 8);
+struct Polished {
+  Eigen::Vector3d X;      // the iterate with the smallest residual
+  double residual;        // its relative_residual
+  double error_estimate;  // the size of the Newton step taken from it: a forward-error estimate
+};
+
+// Newton steps from X until the step is at rounding level (at most max_iterations). Starts far
+// from a solution, or near a double one (danger cylinder), need many steps; most take 3-5.
+Polished polish_distances(const TripleData& data, Eigen::Vector3d X, int max_iterations = 30);
 
 }  // namespace pnpkit::p3p
 

@@ -12,8 +12,7 @@ namespace {
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 // A complex pair counts as a perturbed double real root when its imaginary part is within this
 // factor of sqrt(eps) of the root's magnitude: the perturbation of a double root under relative
-// coefficient errors eps is O(sqrt(eps)) (Wilkinson). Candidates are verified afterwards, so a
-// generous factor costs time, never correctness.
+// coefficient errors eps is O(sqrt(eps)) (Wilkinson).
 const double kNearRealImag = 1e3 * std::sqrt(kEps);
 
 double derivative(const Quartic& c, double y) {
@@ -47,7 +46,7 @@ int quadratic_roots(double a, double b, double c, std::array<double, 2>& roots) 
   return 2;
 }
 
-int real_roots(const Quartic& c, std::array<double, 4>& roots) {
+int root_candidates(const Quartic& c, std::array<double, 4>& roots) {
   double scale = 0;
   for (double v : c) scale = std::max(scale, std::abs(v));
   if (scale == 0 || !std::isfinite(scale)) return 0;
@@ -66,12 +65,10 @@ int real_roots(const Quartic& c, std::array<double, 4>& roots) {
   int count = 0;
   const auto& ev = solver.eigenvalues();
   for (int i = 0; i < degree; ++i) {
-    const double re = ev[i].real(), im = ev[i].imag();
-    if (std::abs(im) > kNearRealImag * std::max(1.0, std::abs(re))) continue;
     // EigenSolver returns complex eigenvalues of a real matrix as conjugate pairs: keep one.
-    if (im < 0) continue;
-    // Newton polish on the polynomial itself; keep the better of the two values.
-    double y = re;
+    if (ev[i].imag() < 0) continue;
+    // Newton polish on the polynomial itself; a step is kept only when it lowers |c(y)|.
+    double y = ev[i].real();
     for (int it = 0; it < 3; ++it) {
       const double f = evaluate(c, y), df = derivative(c, y);
       if (df == 0) break;

@@ -1,10 +1,11 @@
-// Real roots of the univariate polynomials that the depth-ratio elimination produces.
+// Roots of the univariate polynomials that the depth-ratio elimination produces.
 //
 // Roots are the eigenvalues of the companion matrix (a backward-stable method, with fixed-size
-// Eigen storage and no heap allocation), each then polished by Newton's method on the
-// polynomial. A double root perturbed by rounding may come out as a complex pair whose
-// imaginary part is of the order of sqrt(machine epsilon); such near-real pairs are returned
-// as real candidates, since the callers verify every candidate on the original equations.
+// Eigen storage and no heap allocation). In floating point a root of multiplicity m moves by
+// O(eps^(1/m)): a double root may come out as a complex pair, and the quadruple-like clusters
+// of a small, distant triangle (every depth ratio near 1) as pairs with imaginary parts near
+// 1e-4. So root_candidates returns the real part of every root, each polished by Newton's
+// method on the polynomial, and the callers verify each candidate on the original equations.
 #ifndef PNPKIT_QUARTIC_HPP
 #define PNPKIT_QUARTIC_HPP
 
@@ -15,9 +16,9 @@ namespace pnpkit::poly {
 // Coefficients in ascending order: c[0] + c[1] y + ... + c[4] y^4.
 using Quartic = std::array<double, 5>;
 
-// Candidate real roots of c (degree at most 4; leading coefficients that vanish relative to the
-// largest are dropped). Writes them to roots and returns how many (at most 4).
-int real_roots(const Quartic& c, std::array<double, 4>& roots);
+// Real parts of the roots of c, one per conjugate pair (degree at most 4; leading coefficients
+// that vanish relative to the largest are dropped). Writes them to roots; returns how many.
+int root_candidates(const Quartic& c, std::array<double, 4>& roots);
 
 // Roots of a y^2 + b y + c = 0 by the cancellation-free formula; near-real complex pairs give
 // their real part once. Returns the count (0..2); a = 0 degrades to the linear case.

@@ -62,55 +62,66 @@ Outcome<Result> solve(const Normalized& p, const Options& options) {
 
   const p3p::TripleData q{p.cosines(0, 1), p.cosines(0, 2), p.cosines(1, 2),
                           p.distances(0, 1), p.distances(0, 2), p.distances(1, 2)};
-  p3p::DistanceSolutions found = p3p::solve_distances(q, options.tolerance);
+  const p3p::DistanceSolutions distances = p3p::solve_distances(q, options.tolerance);
   // A deterministic order: by X1, then X2, then X3.
-  std::sort(found.X.begin(), found.X.begin() + found.count, [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  std::vector<Eigen::Vector3d> found(distances.X.begin(), distances.X.begin() + distances.count);
+  std::sort(found.begin(), found.end(), [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
     return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
   });
 
   // Ratios y_i = x_i / x_1 are for the user's rays m_i, whose lengths need not be 1.
   const auto ray_length = [&](int i) { return p.rays.empty() ? 1.0 : p.rays[i].norm(); };
 
+  // Poses need object points that span a plane: a distance problem (Def 1 posed directly) has no
+  // poses, and collinear points have infinitely many (Theorem 6).
+  const bool poses = p.has_points && result.configuration.points != PointConfiguration::collinear;
   result.distance.requested = options.distance;
   result.distance.upper_bound = kP3PBoundDistance;
-  std::vector<PoseSolution> ratios(found.count);
-  for (int k = 0; k < found.count; ++k) {
-    const Eigen::Vector3d& X = found.X[k];
-    const double x1 = X[0] / ray_length(0);
-    ratios[k].y2 = X[1] / ray_length(1) / x1;
-    ratios[k].y3 = X[2] / ray_length(2) / x1;
-    ratios[k].p3p_case = p3p::solution_case(q, X, options.tolerance);
-    if (options.distance)
-      result.distance.solutions.push_back(
-          {{X[0], X[1], X[2]}, ratios[k].y2, ratios[k].y3, p3p::relative_residual(q, X), ratios[k].p3p_case});
-  }
-
-  // Poses need object points: a distance problem (Def 1 posed directly) has none.
   result.rotation.requested = options.rotation && p.has_points;
   result.orthogonal.requested = options.orthogonal && p.has_points;
-  if (!p.has_points) return O{result, {}};
-  if (result.configuration.points == PointConfiguration::collinear) return O{result, {}};  // infinite sets
-
-  result.rotation.upper_bound = kP3PBoundRotation;
-  result.orthogonal.upper_bound = kP3PBoundOrthogonal;
-  const std::array<Vec3, 3> triangle{p.object_points[0], p.object_points[1], p.object_points[2]};
-  for (int k = 0; k < found.count; ++k) {
-    const std::vector<double> X(found.X[k].data(), found.X[k].data() + 3);
-    const Outcome<Pose> pose = pose_from_depths(p.object_points, p.rays, depths_from_distances(p.rays, X));
-    if (!pose.ok()) return O::failure(Status::internal_error, "pose recovery failed: " + pose.error.message);
-    const PoseSolution rotation = make_pose(p, pose.value, +1, ratios[k]);
-    if (options.rotation) result.rotation.solutions.push_back(rotation);
-    if (options.orthogonal) {
-      // Theorem 1: every Def 2 solution has a Def 3 twin, its reflection across M1M2M3.
-      const int index = result.orthogonal.count();
-      PoseSolution twin = make_pose(p, mirror_pose(triangle, pose.value), -1, ratios[k]);
-      PoseSolution original = rotation;
-      original.mirror_of = index + 1;
-      twin.mirror_of = index;
-      result.orthogonal.solutions.push_back(original);
-      result.orthogonal.solutions.push_back(twin);
-    }
+  if (poses) {
+    result.rotation.upper_bound = kP3PBoundRotation;
+    result.orthogonal.upper_bound = kP3PBoundOrthogonal;
   }
+
+  int dropped = 0;
+  for (const Eigen::Vector3d& X : found) {
+    PoseSolution ratios;
+    const double x1 = X[0] / ray_length(0);
+    ratios.y2 = X[1] / ray_length(1) / x1;
+    ratios.y3 = X[2] / ray_length(2) / x1;
+    ratios.p3p_case = p3p::solution_case(q, X, options.tolerance);
+    if (poses) {
+      const std::vector<double> distances_X(X.data(), X.data() + 3);
+      const Outcome<Pose> pose = pose_from_depths(p.object_points, p.rays, depths_from_distances(p.rays, distances_X));
+      if (!pose.ok()) return O::failure(Status::internal_error, "pose recovery failed: " + pose.error.message);
+      const PoseSolution rotation = make_pose(p, pose.value, +1, ratios);
+      // The same solution under every definition: keep it only where its pose fits the rays too.
+      if (!(rotation.residual <= options.tolerance)) {
+        ++dropped;
+        continue;
+      }
+      if (options.rotation) result.rotation.solutions.push_back(rotation);
+      if (options.orthogonal) {
+        // Theorem 1: every Def 2 solution has a Def 3 twin, its reflection across M1M2M3.
+        const int index = result.orthogonal.count();
+        const std::array<Vec3, 3> triangle{p.object_points[0], p.object_points[1], p.object_points[2]};
+        PoseSolution original = rotation, twin = make_pose(p, mirror_pose(triangle, pose.value), -1, ratios);
+        original.mirror_of = index + 1;
+        twin.mirror_of = index;
+        result.orthogonal.solutions.push_back(original);
+        result.orthogonal.solutions.push_back(twin);
+      }
+    }
+    if (options.distance)
+      result.distance.solutions.push_back(
+          {{X[0], X[1], X[2]}, ratios.y2, ratios.y3, p3p::relative_residual(q, X), ratios.p3p_case});
+  }
+  if (dropped > 0)
+    result.configuration.notes.push_back(
+        std::to_string(dropped) +
+        " candidate solution(s) satisfied (2.1) within tolerance but their poses did not fit the rays within "
+        "tolerance: the problem is ill-conditioned there, and they are left out.");
   return O{result, {}};
 }
 

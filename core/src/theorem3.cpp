@@ -85,8 +85,8 @@ std::vector<Eigen::Vector3d> search_solutions(const p3p::TripleData& q) {
             if ((fm < 0) == (flo < 0)) { lo = mid; flo = fm; } else { hi = mid; }
           }
           others(0.5 * (lo + hi), X);
-          X = p3p::polish_distances(q, X);
-          if (X.minCoeff() > 0 && p3p::relative_residual(q, X) < 1e-10) found.push_back(X);
+          const p3p::Polished p = p3p::polish_distances(q, X);
+          if (p.X.minCoeff() > 0 && p.residual < 1e-10) found.push_back(p.X);
         }
         prev_x = x;
         prev_f = f;

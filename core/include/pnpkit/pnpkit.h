@@ -144,7 +144,7 @@ typedef struct pnp_solution_buffer_t {
   double* distances;          /* in, optional (NULL): capacity * n doubles, X_i of solution k at k*n */
   size_t capacity;            /* in */
   size_t count;               /* out: number of solutions */
-  int upper_bound;            /* out: the paper's bound; -1 where the set is infinite */
+  int upper_bound;            /* out: the paper's bound; -1 where the set is infinite or not requested */
   int requested;              /* out: 1 if this definition was asked for */
 } pnp_solution_buffer_t;
 
