@@ -43,9 +43,10 @@ inline void assert_near(double a, double b, double tol, const std::string& what 
   }
 }
 
-// Unwraps an Outcome, failing with its message when it is an error.
+// Unwraps an Outcome, failing with its message when it is an error. Returns a copy, so binding
+// the result of require_ok(f()) to a reference is safe.
 template <class T>
-const T& require_ok(const Outcome<T>& o) {
+T require_ok(const Outcome<T>& o) {
   if (!o.ok()) FAIL(std::string(status_name(o.error.status)) + ": " + o.error.message);
   return o.value;
 }

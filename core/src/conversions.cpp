@@ -3,6 +3,7 @@
 // and the Def 3 twin of a pose, its reflection across the plane M1M2M3 (Theorem 1, Remark 1).
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "geometry.hpp"
 #include "pnpkit/pnpkit.hpp"
@@ -34,6 +35,10 @@ Outcome<Pose> pose_from_depths(const std::vector<Vec3>& object_points, const std
                                const std::vector<double>& depths) {
   if (object_points.size() < 3 || rays.size() < 3 || depths.size() < 3)
     return Outcome<Pose>::failure(Status::invalid_count, "pose_from_depths needs three points, rays and depths");
+  for (int i = 0; i < 3; ++i)
+    if (!(std::abs(depths[i]) > 0) || !std::isfinite(depths[i]))
+      return Outcome<Pose>::failure(Status::degenerate_configuration,
+                                    "depth " + std::to_string(i) + " is zero or not finite: the point would be at the optical centre");
   Mat3 object_frame, camera_frame;
   const Vec3 P1 = depths[0] * rays[0], P2 = depths[1] * rays[1], P3 = depths[2] * rays[2];
   if (!geometry::triangle_frame(object_points[0], object_points[1], object_points[2], object_frame))

@@ -5,7 +5,9 @@
 #include <Eigen/Geometry>
 
 #include <array>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace pnpkit::geometry {
 
@@ -15,7 +17,8 @@ inline double angle_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) 
 }
 
 // Orthonormal frame of a triangle, as columns: e1 along P1P2, e2 in the plane towards P3,
-// e3 = e1 x e2. This is the frame of the paper's Fig. 1. Returns false when P1 P2 P3 are collinear.
+// e3 = e1 x e2. This is the frame of the paper's Fig. 1. Returns false when P1 P2 P3 are collinear
+// to rounding level (then the frame would be rounding noise).
 inline bool triangle_frame(const Eigen::Vector3d& p1, const Eigen::Vector3d& p2, const Eigen::Vector3d& p3,
                            Eigen::Matrix3d& frame) {
   const Eigen::Vector3d a = p2 - p1;
@@ -25,7 +28,7 @@ inline bool triangle_frame(const Eigen::Vector3d& p1, const Eigen::Vector3d& p2,
   const Eigen::Vector3d e1 = a / la;
   const Eigen::Vector3d b_perp = b - e1.dot(b) * e1;
   const double lb = b_perp.norm();
-  if (!(lb > 0)) return false;
+  if (!(lb > 64 * std::numeric_limits<double>::epsilon() * std::max(la, b.norm()))) return false;
   frame.col(0) = e1;
   frame.col(1) = b_perp / lb;
   frame.col(2) = e1.cross(frame.col(1));

@@ -19,7 +19,6 @@ struct Elimination {
         k((data.d13 * data.d13) / (data.d12 * data.d12)) {}
 
   double u2(double y) const { return (y - 2 * q.c12) * y + 1; }            // |u|^2
-  double m3u(double y) const { return q.c23 * y - q.c13; }                 // m3.u
   double N(double y) const { return (A * y + q.c12 * (1 - 2 * A)) * y + (A - 1); }  // A|u|^2 + m1.u
 
   // E(y) = N^2 - 2 N (m3.u) c13 + (1 - k|u|^2)(m3.u)^2, expanded in ascending powers of y.

@@ -1,0 +1,997 @@
+/* The C ABI, tested the way a C user would use it: the public header and the C standard library.
+ *
+ * Every failed check prints its line, the condition and the offending values. The last line is
+ * "N passed, M failed"; the exit status is non-zero when any check failed. */
+#include <pnpkit/pnpkit.h>
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* ---- A tiny check harness ---- */
+static int g_passed = 0;
+static int g_failed = 0;
+static const char* g_section = "";
+
+#if defined(__GNUC__)
+static void check_at(int ok, int line, const char* cond, const char* fmt, ...)
+    __attribute__((format(printf, 4, 5)));
+#endif
+static void check_at(int ok, int line, const char* cond, const char* fmt, ...) {
+  va_list ap;
+  if (ok) {
+    ++g_passed;
+    return;
+  }
+  ++g_failed;
+  fprintf(stderr, "FAILED [%s] line %d: %s\n    ", g_section, line, cond);
+  va_start(ap, fmt);
+  vfprintf(stderr, fmt, ap);
+  va_end(ap);
+  fputc('\n', stderr);
+}
+
+/* CHECK(condition, printf-format, values...): the format describes the offending values. */
+#define CHECK(cond, ...) check_at((cond) ? 1 : 0, __LINE__, #cond, __VA_ARGS__)
+#define CHECK_STATUS(got, want)                                                                   \
+  check_at((got) == (want), __LINE__, #got " == " #want, "got %d (%s), want %d (%s)", (int)(got), \
+           pnp_status_name(got), (int)(want), pnp_status_name(want))
+
+/* |a - b| <= tol; false on NaN. */
+static int near(double a, double b, double tol) { return fabs(a - b) <= tol; }
+
+/* ---- Small vector helpers (row-major 3x3 matrices) ---- */
+static void mat_vec(const double R[9], const double v[3], double out[3]) {
+  int i;
+  for (i = 0; i < 3; ++i) out[i] = R[3 * i] * v[0] + R[3 * i + 1] * v[1] + R[3 * i + 2] * v[2];
+}
+
+static void mat_t_vec(const double R[9], const double v[3], double out[3]) {
+  int i;
+  for (i = 0; i < 3; ++i) out[i] = R[i] * v[0] + R[3 + i] * v[1] + R[6 + i] * v[2];
+}
+
+static void mat_mul(const double A[9], const double B[9], double C[9]) {
+  int i, j, k;
+  for (i = 0; i < 3; ++i)
+    for (j = 0; j < 3; ++j) {
+      double s = 0;
+      for (k = 0; k < 3; ++k) s += A[3 * i + k] * B[3 * k + j];
+      C[3 * i + j] = s;
+    }
+}
+
+static double det3(const double R[9]) {
+  return R[0] * (R[4] * R[8] - R[5] * R[7]) - R[1] * (R[3] * R[8] - R[5] * R[6]) +
+         R[2] * (R[3] * R[7] - R[4] * R[6]);
+}
+
+static double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+static double norm3(const double a[3]) { return sqrt(dot3(a, a)); }
+static void sub3(const double a[3], const double b[3], double out[3]) {
+  out[0] = a[0] - b[0];
+  out[1] = a[1] - b[1];
+  out[2] = a[2] - b[2];
+}
+static void cross3(const double a[3], const double b[3], double out[3]) {
+  out[0] = a[1] * b[2] - a[2] * b[1];
+  out[1] = a[2] * b[0] - a[0] * b[2];
+  out[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+/* Angle between two vectors, accurate for small angles. */
+static double angle3(const double a[3], const double b[3]) {
+  double c[3];
+  cross3(a, b, c);
+  return atan2(norm3(c), dot3(a, b));
+}
+
+/* max |R R^T - I| */
+static double orthonormality_error(const double R[9]) {
+  double Rt[9], P[9], worst = 0;
+  int i, j;
+  for (i = 0; i < 3; ++i)
+    for (j = 0; j < 3; ++j) Rt[3 * i + j] = R[3 * j + i];
+  mat_mul(R, Rt, P);
+  for (i = 0; i < 3; ++i)
+    for (j = 0; j < 3; ++j) {
+      const double e = fabs(P[3 * i + j] - (i == j ? 1.0 : 0.0));
+      if (!(e <= worst)) worst = e; /* NaN propagates */
+    }
+  return worst;
+}
+
+/* max |a_i - b_i| over count entries; NaN if any entry is NaN. */
+static double max_diff(const double* a, const double* b, size_t count) {
+  double worst = 0;
+  size_t i;
+  for (i = 0; i < count; ++i) {
+    const double e = fabs(a[i] - b[i]);
+    if (!(e <= worst)) worst = e;
+  }
+  return worst;
+}
+
+/* Rotation about a unit axis (Rodrigues). */
+static void axis_angle(const double axis[3], double angle, double R[9]) {
+  const double c = cos(angle), s = sin(angle), C = 1 - c;
+  const double x = axis[0], y = axis[1], z = axis[2];
+  R[0] = c + x * x * C;     R[1] = x * y * C - z * s; R[2] = x * z * C + y * s;
+  R[3] = y * x * C + z * s; R[4] = c + y * y * C;     R[5] = y * z * C - x * s;
+  R[6] = z * x * C - y * s; R[7] = z * y * C + x * s; R[8] = c + z * z * C;
+}
+
+/* X_cam = R M + t for each of n points. */
+static void transform(size_t n, const double* M, const double R[9], const double t[3], double* out) {
+  size_t i;
+  int k;
+  for (i = 0; i < n; ++i) {
+    mat_vec(R, M + 3 * i, out + 3 * i);
+    for (k = 0; k < 3; ++k) out[3 * i + k] += t[k];
+  }
+}
+
+/* ---- A full set of caller-owned buffers ---- */
+typedef struct full_result {
+  pnp_result_t result;
+  pnp_solution_t dist[PNP_MAX_SOLUTIONS], rot[PNP_MAX_SOLUTIONS], orth[PNP_MAX_SOLUTIONS];
+  double dist_depths[PNP_MAX_SOLUTIONS * 3], dist_distances[PNP_MAX_SOLUTIONS * 3];
+  double rot_depths[PNP_MAX_SOLUTIONS * 3], rot_distances[PNP_MAX_SOLUTIONS * 3];
+  double orth_depths[PNP_MAX_SOLUTIONS * 3], orth_distances[PNP_MAX_SOLUTIONS * 3];
+} full_result;
+
+static void bind(pnp_solution_buffer_t* b, pnp_solution_t* s, double* depths, double* distances) {
+  b->solutions = s;
+  b->depths = depths;
+  b->distances = distances;
+  b->capacity = PNP_MAX_SOLUTIONS;
+}
+
+static void prepare(full_result* f) {
+  memset(f, 0, sizeof *f);
+  bind(&f->result.distance, f->dist, f->dist_depths, f->dist_distances);
+  bind(&f->result.rotation, f->rot, f->rot_depths, f->rot_distances);
+  bind(&f->result.orthogonal, f->orth, f->orth_depths, f->orth_distances);
+}
+
+/* Lists the Def 1 solutions, after a failed check about them. */
+static void print_distances(const full_result* fr) {
+  size_t k;
+  for (k = 0; k < fr->result.distance.count && k < PNP_MAX_SOLUTIONS; ++k)
+    fprintf(stderr, "    got distance solution %zu: (%.17g %.17g %.17g)\n", k, fr->dist_distances[3 * k],
+            fr->dist_distances[3 * k + 1], fr->dist_distances[3 * k + 2]);
+}
+
+/* ---- The fixture of (b): equilateral triangle, circumradius 1, O = (0, 0, h) ---- */
+static const double kH = 2.0;
+static const double kS = 2.2360679774997898;       /* sqrt(1 + h^2) */
+static const double kSPrime = 0.89442719099991586; /* s (2 cos(alpha) - 1) */
+
+typedef struct fixture {
+  double M[9];        /* M1 M2 M3 */
+  double R[9], t[3];  /* the true pose */
+  double bearings[9]; /* R (M_i - O) */
+  double normalized[6];
+  double pixels[6];
+  pnp_intrinsics_t K;
+} fixture;
+
+static void make_equilateral(fixture* f) {
+  const double pi = acos(-1.0);
+  const double O[3] = {0, 0, kH};
+  int i;
+  memset(f, 0, sizeof *f);
+  for (i = 0; i < 3; ++i) {
+    f->M[3 * i] = cos(2 * pi * i / 3);
+    f->M[3 * i + 1] = sin(2 * pi * i / 3);
+    f->M[3 * i + 2] = 0;
+  }
+  f->R[0] = 1;
+  f->R[4] = -1;
+  f->R[8] = -1;
+  mat_vec(f->R, O, f->t); /* t = -R O */
+  for (i = 0; i < 3; ++i) f->t[i] = -f->t[i];
+  f->K.fx = 800;
+  f->K.fy = 780;
+  f->K.cx = 320;
+  f->K.cy = 240;
+  f->K.skew = 0.5;
+  for (i = 0; i < 3; ++i) {
+    double d[3];
+    double* b = f->bearings + 3 * i;
+    sub3(f->M + 3 * i, O, d);
+    mat_vec(f->R, d, b);
+    f->normalized[2 * i] = b[0] / b[2];
+    f->normalized[2 * i + 1] = b[1] / b[2];
+    f->pixels[2 * i] = f->K.fx * b[0] / b[2] + f->K.skew * b[1] / b[2] + f->K.cx;
+    f->pixels[2 * i + 1] = f->K.fy * b[1] / b[2] + f->K.cy;
+  }
+}
+
+static pnp_problem_t problem_of(const fixture* f, pnp_image_kind_t kind) {
+  pnp_problem_t p;
+  memset(&p, 0, sizeof p);
+  p.n = 3;
+  p.object_points = f->M;
+  p.image_kind = kind;
+  if (kind == PNP_IMAGE_BEARINGS) p.image_points = f->bearings;
+  if (kind == PNP_IMAGE_NORMALIZED) p.image_points = f->normalized;
+  if (kind == PNP_IMAGE_PIXELS) {
+    p.image_points = f->pixels;
+    p.intrinsics = f->K;
+  }
+  return p;
+}
+
+/* The rays m_i the solver works on: bearings as given, or normalized points with last coordinate 1. */
+static void rays_of(const fixture* f, pnp_image_kind_t kind, double rays[9]) {
+  int i;
+  for (i = 0; i < 3; ++i) {
+    if (kind == PNP_IMAGE_BEARINGS) {
+      rays[3 * i] = f->bearings[3 * i];
+      rays[3 * i + 1] = f->bearings[3 * i + 1];
+      rays[3 * i + 2] = f->bearings[3 * i + 2];
+    } else {
+      rays[3 * i] = f->normalized[2 * i];
+      rays[3 * i + 1] = f->normalized[2 * i + 1];
+      rays[3 * i + 2] = 1;
+    }
+  }
+}
+
+/* Checks one pose solution against the data: R orthogonal with the stated det, residual, centre,
+ * depths x_i m_i = R M_i + t with x_i > 0, distances X_i = |R M_i + t|. */
+static void check_pose(const pnp_solution_t* s, const double* depths, const double* distances, const double M[9],
+                       const double rays[9], int want_det, int k) {
+  double X[9], c[3];
+  int i;
+  CHECK(s->det == want_det, "solution %d: det field %d, want %d", k, s->det, want_det);
+  CHECK(orthonormality_error(s->R) < 1e-12, "solution %d: |R R^T - I| = %g", k, orthonormality_error(s->R));
+  CHECK(near(det3(s->R), want_det, 1e-12), "solution %d: det R = %.17g, want %d", k, det3(s->R), want_det);
+  CHECK(s->residual >= 0 && s->residual < 1e-12, "solution %d: residual %g", k, s->residual);
+  CHECK(s->p3p_case >= PNP_CASE_I && s->p3p_case <= PNP_CASE_IV, "solution %d: case %d", k, (int)s->p3p_case);
+  mat_t_vec(s->R, s->t, c);
+  for (i = 0; i < 3; ++i) c[i] = -c[i];
+  CHECK(max_diff(c, s->center, 3) < 1e-12, "solution %d: center (%.17g %.17g %.17g), -R^T t = (%.17g %.17g %.17g)",
+        k, s->center[0], s->center[1], s->center[2], c[0], c[1], c[2]);
+  transform(3, M, s->R, s->t, X);
+  for (i = 0; i < 3; ++i) {
+    const double* m = rays + 3 * i;
+    const double x = depths[i];
+    const double want[3] = {x * m[0], x * m[1], x * m[2]};
+    const double ang = angle3(m, X + 3 * i);
+    CHECK(x > 0, "solution %d: depth x_%d = %.17g", k, i + 1, x);
+    CHECK(max_diff(want, X + 3 * i, 3) < 1e-9, "solution %d: x_%d m_%d = (%.17g %.17g %.17g), R M + t = (%.17g %.17g %.17g)",
+          k, i + 1, i + 1, want[0], want[1], want[2], X[3 * i], X[3 * i + 1], X[3 * i + 2]);
+    CHECK(near(distances[i], norm3(X + 3 * i), 1e-9), "solution %d: X_%d = %.17g, |R M + t| = %.17g", k, i + 1,
+          distances[i], norm3(X + 3 * i));
+    CHECK(ang < 1e-12, "solution %d: ray angle %d = %g", k, i + 1, ang);
+  }
+}
+
+static int same_pose(const pnp_solution_t* s, const double R[9], const double t[3], double tol) {
+  return max_diff(s->R, R, 9) <= tol && max_diff(s->t, t, 3) <= tol;
+}
+
+/* (b): all three sets for one form of the image side. */
+static void check_equilateral_solutions(const fixture* f, pnp_image_kind_t kind, const char* label) {
+  static full_result fr;
+  pnp_problem_t p = problem_of(f, kind);
+  pnp_options_t o;
+  pnp_status_t st;
+  double rays[9];
+  const double expected[4][3] = {{kS, kS, kS}, {kSPrime, kS, kS}, {kS, kSPrime, kS}, {kS, kS, kSPrime}};
+  size_t k, j;
+  int e, i, matches_true = 0, plus = 0, minus = 0;
+
+  g_section = label;
+  prepare(&fr);
+  pnp_options_default(&o);
+  st = pnp_solve(&p, &o, &fr.result);
+  CHECK_STATUS(st, PNP_OK);
+  CHECK(fr.result.message[0] == '\0', "message on success: \"%s\"", fr.result.message);
+  CHECK(fr.result.distance.count == 4, "distance count %zu", fr.result.distance.count);
+  CHECK(fr.result.rotation.count == 4, "rotation count %zu", fr.result.rotation.count);
+  CHECK(fr.result.orthogonal.count == 8, "orthogonal count %zu", fr.result.orthogonal.count);
+  CHECK(fr.result.distance.requested == 1 && fr.result.rotation.requested == 1 && fr.result.orthogonal.requested == 1,
+        "requested %d %d %d", fr.result.distance.requested, fr.result.rotation.requested,
+        fr.result.orthogonal.requested);
+  CHECK(fr.result.distance.upper_bound == 4 && fr.result.rotation.upper_bound == 4 &&
+            fr.result.orthogonal.upper_bound == 8,
+        "upper bounds %d %d %d", fr.result.distance.upper_bound, fr.result.rotation.upper_bound,
+        fr.result.orthogonal.upper_bound);
+  CHECK(fr.result.configuration.n == 3, "configuration n %zu", fr.result.configuration.n);
+  CHECK(fr.result.configuration.points == PNP_POINTS_GENERAL, "points %d", (int)fr.result.configuration.points);
+  CHECK(fr.result.configuration.rays == PNP_RAYS_GENERAL, "rays %d", (int)fr.result.configuration.rays);
+  CHECK(fr.result.configuration.note_count <= PNP_MAX_NOTES, "note_count %zu", fr.result.configuration.note_count);
+  if (st != PNP_OK) return;
+  rays_of(f, kind, rays);
+
+  /* Def 1: (s,s,s) and the three permutations of (s',s,s), each exactly once. */
+  for (e = 0; e < 4; ++e) {
+    int found = 0;
+    for (k = 0; k < fr.result.distance.count && k < PNP_MAX_SOLUTIONS; ++k)
+      if (max_diff(fr.dist_distances + 3 * k, expected[e], 3) < 1e-9) ++found;
+    CHECK(found == 1, "distance solution (%.10f %.10f %.10f) found %d times", expected[e][0], expected[e][1],
+          expected[e][2], found);
+    if (found != 1) print_distances(&fr);
+  }
+  for (k = 0; k < fr.result.distance.count && k < PNP_MAX_SOLUTIONS; ++k) {
+    const pnp_solution_t* s = &fr.dist[k];
+    const double zeros[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+    const double* X = fr.dist_distances + 3 * k;
+    CHECK(s->det == 0 && s->mirror_of == -1, "Def 1 solution %zu: det %d mirror_of %d", k, s->det, s->mirror_of);
+    CHECK(max_diff(s->R, zeros, 9) == 0 && max_diff(s->t, zeros, 3) == 0 && max_diff(s->center, zeros, 3) == 0,
+          "Def 1 solution %zu: R, t, center not zero", k);
+    CHECK(s->residual >= 0 && s->residual < 1e-12, "Def 1 solution %zu: residual %g", k, s->residual);
+    CHECK(s->p3p_case >= PNP_CASE_I && s->p3p_case <= PNP_CASE_IV, "Def 1 solution %zu: case %d", k, (int)s->p3p_case);
+    for (i = 0; i < 3; ++i) {
+      const double xm = fr.dist_depths[3 * k + i] * norm3(rays + 3 * i);
+      CHECK(near(xm, X[i], 1e-12), "Def 1 solution %zu: x_%d |m_%d| = %.17g, X_%d = %.17g", k, i + 1, i + 1, xm,
+            i + 1, X[i]);
+    }
+    CHECK(near(s->y2, fr.dist_depths[3 * k + 1] / fr.dist_depths[3 * k], 1e-9) &&
+              near(s->y3, fr.dist_depths[3 * k + 2] / fr.dist_depths[3 * k], 1e-9),
+          "Def 1 solution %zu: y2 %.17g y3 %.17g, depths %.17g %.17g %.17g", k, s->y2, s->y3,
+          fr.dist_depths[3 * k], fr.dist_depths[3 * k + 1], fr.dist_depths[3 * k + 2]);
+  }
+
+  /* Def 2: rotations, each solving (3.2); one is the true pose; their distances are the Def 1 set. */
+  for (k = 0; k < fr.result.rotation.count && k < PNP_MAX_SOLUTIONS; ++k) {
+    const pnp_solution_t* s = &fr.rot[k];
+    int in_def1 = 0;
+    check_pose(s, fr.rot_depths + 3 * k, fr.rot_distances + 3 * k, f->M, rays, +1, (int)k);
+    CHECK(s->mirror_of == -1, "rotation solution %zu: mirror_of %d in the rotation set", k, s->mirror_of);
+    if (same_pose(s, f->R, f->t, 1e-9)) ++matches_true;
+    for (j = 0; j < fr.result.distance.count && j < PNP_MAX_SOLUTIONS; ++j)
+      if (max_diff(fr.rot_distances + 3 * k, fr.dist_distances + 3 * j, 3) < 1e-9) ++in_def1;
+    CHECK(in_def1 == 1, "rotation solution %zu: distances (%.17g %.17g %.17g) match %d Def 1 solutions", k,
+          fr.rot_distances[3 * k], fr.rot_distances[3 * k + 1], fr.rot_distances[3 * k + 2], in_def1);
+  }
+  CHECK(matches_true == 1, "%d rotation solutions reproduce the true pose", matches_true);
+
+  /* Def 3: four rotations (the Def 2 set) and their four reflections, paired by mirror_of. */
+  for (k = 0; k < fr.result.orthogonal.count && k < PNP_MAX_SOLUTIONS; ++k) {
+    const pnp_solution_t* s = &fr.orth[k];
+    const int m = s->mirror_of;
+    const int det = s->det;
+    if (det == 1) ++plus;
+    if (det == -1) ++minus;
+    check_pose(s, fr.orth_depths + 3 * k, fr.orth_distances + 3 * k, f->M, rays, det == -1 ? -1 : +1, (int)k);
+    CHECK(m >= 0 && (size_t)m < fr.result.orthogonal.count && (size_t)m != k,
+          "orthogonal solution %zu: mirror_of %d (count %zu)", k, m, fr.result.orthogonal.count);
+    if (m >= 0 && (size_t)m < fr.result.orthogonal.count && m < PNP_MAX_SOLUTIONS) {
+      const pnp_solution_t* twin = &fr.orth[m];
+      double Rm[9], tm[3];
+      CHECK(twin->mirror_of == (int)k, "orthogonal %zu -> %d, but %d -> %d", k, m, m, twin->mirror_of);
+      CHECK(twin->det == -det, "orthogonal %zu det %d, twin %d det %d", k, det, m, twin->det);
+      CHECK_STATUS(pnp_mirror_pose(f->M, s->R, s->t, Rm, tm), PNP_OK);
+      CHECK(same_pose(twin, Rm, tm, 1e-9), "orthogonal %zu: twin %d is not its reflection across M1M2M3 "
+            "(|dR| %g, |dt| %g)", k, m, max_diff(twin->R, Rm, 9), max_diff(twin->t, tm, 3));
+    }
+    if (det == 1) {
+      int in_def2 = 0;
+      for (j = 0; j < fr.result.rotation.count && j < PNP_MAX_SOLUTIONS; ++j)
+        if (same_pose(&fr.rot[j], s->R, s->t, 1e-9)) ++in_def2;
+      CHECK(in_def2 == 1, "orthogonal solution %zu (det +1) matches %d rotation solutions", k, in_def2);
+    }
+  }
+  CHECK(plus == 4 && minus == 4, "orthogonal dets: %d of +1, %d of -1", plus, minus);
+}
+
+/* (b) as a distance problem (PNP_IMAGE_NONE). */
+static void check_distance_problem(const fixture* f) {
+  static full_result fr;
+  double d[9], theta[9];
+  const double expected[4][3] = {{kS, kS, kS}, {kSPrime, kS, kS}, {kS, kSPrime, kS}, {kS, kS, kSPrime}};
+  pnp_problem_t p;
+  pnp_options_t o;
+  pnp_status_t st;
+  int i, j, e;
+  size_t k;
+
+  g_section = "distance problem";
+  for (i = 0; i < 3; ++i)
+    for (j = 0; j < 3; ++j) {
+      double diff[3];
+      sub3(f->M + 3 * i, f->M + 3 * j, diff);
+      d[3 * i + j] = norm3(diff);
+      theta[3 * i + j] = i == j ? 0.0 : angle3(f->bearings + 3 * i, f->bearings + 3 * j);
+    }
+  memset(&p, 0, sizeof p);
+  p.n = 3;
+  p.image_kind = PNP_IMAGE_NONE;
+  p.distances = d;
+  p.ray_angles = theta;
+  pnp_options_default(&o);
+  o.definitions = PNP_DEF_DISTANCE;
+  prepare(&fr);
+  st = pnp_solve(&p, &o, &fr.result);
+  CHECK_STATUS(st, PNP_OK);
+  CHECK(fr.result.distance.count == 4 && fr.result.distance.requested == 1, "distance count %zu requested %d",
+        fr.result.distance.count, fr.result.distance.requested);
+  CHECK(fr.result.rotation.count == 0 && fr.result.orthogonal.count == 0, "pose counts %zu %zu",
+        fr.result.rotation.count, fr.result.orthogonal.count);
+  for (e = 0; e < 4; ++e) {
+    int found = 0;
+    for (k = 0; k < fr.result.distance.count && k < PNP_MAX_SOLUTIONS; ++k)
+      if (max_diff(fr.dist_distances + 3 * k, expected[e], 3) < 1e-9) ++found;
+    CHECK(found == 1, "distance solution (%.10f %.10f %.10f) found %d times", expected[e][0], expected[e][1],
+          expected[e][2], found);
+    if (found != 1) print_distances(&fr);
+  }
+  /* Without rays there are no depths x_i: the C ABI writes NaN. */
+  for (k = 0; k < 3 * fr.result.distance.count && k < 3 * PNP_MAX_SOLUTIONS; ++k)
+    CHECK(isnan(fr.dist_depths[k]), "distance problem: depth entry %zu is %g, not NaN", k, fr.dist_depths[k]);
+}
+
+/* (c): size queries and buffers that are too small. */
+static void check_buffers(const fixture* f) {
+  static full_result fr;
+  static pnp_result_t r;
+  static pnp_solution_t rot[3], pattern[3], dist[PNP_MAX_SOLUTIONS], orth[PNP_MAX_SOLUTIONS];
+  static pnp_solution_t dist_pattern[PNP_MAX_SOLUTIONS];
+  double rot_depths[3 * 3], depth_pattern[3 * 3];
+  pnp_problem_t p = problem_of(f, PNP_IMAGE_BEARINGS);
+  pnp_options_t o;
+  pnp_status_t st;
+
+  g_section = "buffers";
+  /* A size query for all three sets at once. */
+  memset(&r, 0, sizeof r);
+  st = pnp_solve(&p, NULL, &r);
+  CHECK_STATUS(st, PNP_ERR_BUFFER_TOO_SMALL);
+  CHECK(r.distance.count == 4 && r.rotation.count == 4 && r.orthogonal.count == 8, "size query counts %zu %zu %zu",
+        r.distance.count, r.rotation.count, r.orthogonal.count);
+  CHECK(r.distance.upper_bound == 4 && r.rotation.upper_bound == 4 && r.orthogonal.upper_bound == 8,
+        "size query upper bounds %d %d %d", r.distance.upper_bound, r.rotation.upper_bound, r.orthogonal.upper_bound);
+  CHECK(r.distance.requested == 1 && r.rotation.requested == 1 && r.orthogonal.requested == 1,
+        "size query requested %d %d %d", r.distance.requested, r.rotation.requested, r.orthogonal.requested);
+  CHECK(r.message[0] != '\0', "%s", "no message for a too-small buffer");
+  CHECK(r.configuration.n == 3, "size query configuration n %zu", r.configuration.n);
+
+  /* Rotation capacity 2 (needs 4): nothing is written, in particular not the canary slot after it. */
+  memset(rot, 0xA5, sizeof rot);
+  memset(pattern, 0xA5, sizeof pattern);
+  memset(dist, 0x5A, sizeof dist);
+  memset(dist_pattern, 0x5A, sizeof dist_pattern);
+  memset(rot_depths, 0xA5, sizeof rot_depths);
+  memset(depth_pattern, 0xA5, sizeof depth_pattern);
+  memset(&r, 0, sizeof r);
+  r.distance.solutions = dist;
+  r.distance.capacity = PNP_MAX_SOLUTIONS;
+  r.rotation.solutions = rot;
+  r.rotation.depths = rot_depths;
+  r.rotation.capacity = 2;
+  r.orthogonal.solutions = orth;
+  r.orthogonal.capacity = PNP_MAX_SOLUTIONS;
+  st = pnp_solve(&p, NULL, &r);
+  CHECK_STATUS(st, PNP_ERR_BUFFER_TOO_SMALL);
+  CHECK(r.rotation.count == 4, "rotation count %zu after a too-small buffer", r.rotation.count);
+  CHECK(r.rotation.capacity == 2, "capacity changed to %zu", r.rotation.capacity);
+  CHECK(memcmp(&rot[2], &pattern[2], sizeof rot[2]) == 0, "%s", "the canary slot after the rotation buffer was written");
+  CHECK(memcmp(rot, pattern, 2 * sizeof rot[0]) == 0, "%s", "the too-small rotation buffer was written");
+  CHECK(memcmp(rot_depths, depth_pattern, sizeof rot_depths) == 0, "%s", "the rotation depths were written");
+  CHECK(memcmp(dist, dist_pattern, sizeof dist) == 0, "%s", "the distance buffer was written on error");
+  CHECK(strstr(r.message, "rotation") != NULL, "message \"%s\" does not name the rotation buffer", r.message);
+
+  /* Capacity without an array. */
+  memset(&r, 0, sizeof r);
+  r.rotation.capacity = 4;
+  st = pnp_solve(&p, NULL, &r);
+  CHECK_STATUS(st, PNP_ERR_NULL_POINTER);
+  CHECK(r.message[0] != '\0', "%s", "no message for a NULL solutions array");
+
+  /* One short of enough room. */
+  memset(&r, 0, sizeof r);
+  r.distance.solutions = dist;
+  r.distance.capacity = 4;
+  r.rotation.solutions = rot;
+  r.rotation.capacity = 3;
+  r.orthogonal.solutions = orth;
+  r.orthogonal.capacity = 8;
+  st = pnp_solve(&p, NULL, &r);
+  CHECK_STATUS(st, PNP_ERR_BUFFER_TOO_SMALL);
+  CHECK(strstr(r.message, "rotation") != NULL && strstr(r.message, "orthogonal") == NULL,
+        "message \"%s\" should name the rotation buffer only", r.message);
+
+  /* Exactly enough room, the optional arrays left out; the canary slot stays untouched. */
+  r.rotation.capacity = 2;
+  r.orthogonal.capacity = 7;
+  r.distance.capacity = 3;
+  st = pnp_solve(&p, NULL, &r);
+  CHECK_STATUS(st, PNP_ERR_BUFFER_TOO_SMALL);
+  CHECK(strstr(r.message, "rotation") != NULL && strstr(r.message, "orthogonal") != NULL &&
+            strstr(r.message, "distance") != NULL,
+        "message \"%s\" should name all three buffers", r.message);
+  {
+    static pnp_solution_t rot5[5], pattern5[5];
+    memset(rot5, 0xA5, sizeof rot5);
+    memset(pattern5, 0xA5, sizeof pattern5);
+    r.distance.capacity = 4;
+    r.orthogonal.capacity = 8;
+    r.rotation.solutions = rot5;
+    r.rotation.capacity = 4;
+    st = pnp_solve(&p, NULL, &r);
+    CHECK_STATUS(st, PNP_OK);
+    CHECK(r.rotation.count == 4, "rotation count %zu", r.rotation.count);
+    CHECK(memcmp(&rot5[4], &pattern5[4], sizeof rot5[4]) == 0, "%s", "the canary slot after a full buffer was written");
+    CHECK(rot5[0].det == 1 && orthonormality_error(rot5[0].R) < 1e-12, "first rotation solution det %d, |RR^T-I| %g",
+          rot5[0].det, orthonormality_error(rot5[0].R));
+  }
+
+  /* One definition only: the others are not requested and have no solutions. */
+  prepare(&fr);
+  pnp_options_default(&o);
+  o.definitions = PNP_DEF_ROTATION;
+  fr.result.distance.capacity = 0;
+  fr.result.distance.solutions = NULL;
+  fr.result.distance.depths = NULL;
+  fr.result.distance.distances = NULL;
+  st = pnp_solve(&p, &o, &fr.result);
+  CHECK_STATUS(st, PNP_OK);
+  CHECK(fr.result.rotation.requested == 1 && fr.result.rotation.count == 4, "rotation requested %d count %zu",
+        fr.result.rotation.requested, fr.result.rotation.count);
+  CHECK(fr.result.distance.requested == 0 && fr.result.distance.count == 0, "distance requested %d count %zu",
+        fr.result.distance.requested, fr.result.distance.count);
+  CHECK(fr.result.orthogonal.requested == 0 && fr.result.orthogonal.count == 0, "orthogonal requested %d count %zu",
+        fr.result.orthogonal.requested, fr.result.orthogonal.count);
+}
+
+/* (d): one bad input; the status and a non-empty message. */
+static void expect_error(const pnp_problem_t* p, const pnp_options_t* o, pnp_status_t want, const char* what,
+                         const char* mentions, int line) {
+  static full_result fr;
+  pnp_status_t st;
+  prepare(&fr);
+  st = pnp_solve(p, o, &fr.result);
+  check_at(st == want, line, what, "got %d (%s), want %d (%s); message \"%s\"", (int)st, pnp_status_name(st),
+           (int)want, pnp_status_name(want), fr.result.message);
+  check_at(fr.result.message[0] != '\0', line, what, "%s", "empty message");
+  check_at(strlen(fr.result.message) < PNP_MESSAGE_CAPACITY, line, what, "%s", "message not terminated");
+  if (mentions != NULL)
+    check_at(strstr(fr.result.message, mentions) != NULL, line, what, "message \"%s\" does not mention \"%s\"",
+             fr.result.message, mentions);
+  check_at(fr.result.rotation.count == 0 && fr.result.distance.count == 0 && fr.result.orthogonal.count == 0, line,
+           what, "counts %zu %zu %zu after an error", fr.result.distance.count, fr.result.rotation.count,
+           fr.result.orthogonal.count);
+}
+
+static void check_bad_input(const fixture* f) {
+  static pnp_result_t r;
+  pnp_problem_t p;
+  pnp_options_t o;
+  double M4[12], B4[12], Mbad[9], Bbad[9], Nbad[6];
+  int i;
+
+  g_section = "bad input";
+  CHECK_STATUS(pnp_solve(NULL, NULL, NULL), PNP_ERR_NULL_POINTER);
+  expect_error(NULL, NULL, PNP_ERR_NULL_POINTER, "NULL problem", NULL, __LINE__);
+  p = problem_of(f, PNP_IMAGE_BEARINGS);
+  CHECK_STATUS(pnp_solve(&p, NULL, NULL), PNP_ERR_NULL_POINTER);
+  CHECK_STATUS(pnp_classify(&p, NULL, NULL), PNP_ERR_NULL_POINTER);
+
+  /* n = 4 where P3P needs 3. */
+  memcpy(M4, f->M, sizeof f->M);
+  memcpy(B4, f->bearings, sizeof f->bearings);
+  M4[9] = 0.1;
+  M4[10] = 0.2;
+  M4[11] = 0.3;
+  B4[9] = 0.1;
+  B4[10] = -0.2;
+  B4[11] = 1.7;
+  p = problem_of(f, PNP_IMAGE_BEARINGS);
+  p.n = 4;
+  p.object_points = M4;
+  p.image_points = B4;
+  expect_error(&p, NULL, PNP_ERR_INVALID_COUNT, "n = 4", NULL, __LINE__);
+  p.n = 0;
+  expect_error(&p, NULL, PNP_ERR_INVALID_COUNT, "n = 0", NULL, __LINE__);
+  p.n = SIZE_MAX;
+  expect_error(&p, NULL, PNP_ERR_INVALID_COUNT, "n = SIZE_MAX", NULL, __LINE__);
+  p.n = (size_t)-3;
+  p.image_kind = PNP_IMAGE_NONE;
+  expect_error(&p, NULL, PNP_ERR_INVALID_COUNT, "n = SIZE_MAX - 2, distance problem", NULL, __LINE__);
+
+  /* NaN and infinity. */
+  memcpy(Mbad, f->M, sizeof Mbad);
+  Mbad[4] = NAN;
+  p = problem_of(f, PNP_IMAGE_BEARINGS);
+  p.object_points = Mbad;
+  expect_error(&p, NULL, PNP_ERR_NOT_FINITE, "NaN in object_points", "object_points", __LINE__);
+  memcpy(Nbad, f->normalized, sizeof Nbad);
+  Nbad[5] = INFINITY;
+  p = problem_of(f, PNP_IMAGE_NORMALIZED);
+  p.image_points = Nbad;
+  expect_error(&p, NULL, PNP_ERR_NOT_FINITE, "infinity in image_points", NULL, __LINE__);
+
+  /* Duplicate control points. */
+  memcpy(Mbad, f->M, sizeof Mbad);
+  for (i = 0; i < 3; ++i) Mbad[3 + i] = Mbad[i];
+  p = problem_of(f, PNP_IMAGE_BEARINGS);
+  p.object_points = Mbad;
+  expect_error(&p, NULL, PNP_ERR_COINCIDENT_POINTS, "M2 = M1", NULL, __LINE__);
+
+  /* Coincident rays: the same bearing twice, then the same direction at another length. */
+  memcpy(Bbad, f->bearings, sizeof Bbad);
+  for (i = 0; i < 3; ++i) Bbad[6 + i] = Bbad[i];
+  p = problem_of(f, PNP_IMAGE_BEARINGS);
+  p.image_points = Bbad;
+  expect_error(&p, NULL, PNP_ERR_COINCIDENT_RAYS, "m3 = m1", NULL, __LINE__);
+  for (i = 0; i < 3; ++i) Bbad[6 + i] = 2.5 * Bbad[i];
+  expect_error(&p, NULL, PNP_ERR_COINCIDENT_RAYS, "m3 = 2.5 m1", NULL, __LINE__);
+  for (i = 0; i < 3; ++i) Bbad[6 + i] = -Bbad[i];
+  expect_error(&p, NULL, PNP_ERR_COINCIDENT_RAYS, "m3 = -m1 (antipodal)", NULL, __LINE__);
+  memcpy(Nbad, f->normalized, sizeof Nbad);
+  Nbad[2] = Nbad[0];
+  Nbad[3] = Nbad[1];
+  p = problem_of(f, PNP_IMAGE_NORMALIZED);
+  p.image_points = Nbad;
+  expect_error(&p, NULL, PNP_ERR_COINCIDENT_RAYS, "image point 2 = image point 1", NULL, __LINE__);
+
+  /* Intrinsics. */
+  p = problem_of(f, PNP_IMAGE_PIXELS);
+  p.intrinsics.fx = 0;
+  expect_error(&p, NULL, PNP_ERR_INVALID_INTRINSICS, "fx = 0", NULL, __LINE__);
+  p = problem_of(f, PNP_IMAGE_PIXELS);
+  p.intrinsics.fy = -780;
+  expect_error(&p, NULL, PNP_ERR_INVALID_INTRINSICS, "fy < 0", NULL, __LINE__);
+
+  /* Options. */
+  p = problem_of(f, PNP_IMAGE_BEARINGS);
+  pnp_options_default(&o);
+  o.tolerance = 0;
+  expect_error(&p, &o, PNP_ERR_INVALID_TOLERANCE, "tolerance = 0", NULL, __LINE__);
+  o.tolerance = -1e-9;
+  expect_error(&p, &o, PNP_ERR_INVALID_TOLERANCE, "tolerance < 0", NULL, __LINE__);
+  o.tolerance = NAN;
+  expect_error(&p, &o, PNP_ERR_INVALID_TOLERANCE, "tolerance = NaN", NULL, __LINE__);
+  pnp_options_default(&o);
+  o.definitions = 0;
+  expect_error(&p, &o, PNP_ERR_INVALID_INPUT, "definitions = 0", NULL, __LINE__);
+  o.definitions = PNP_DEF_ROTATION | 8u;
+  expect_error(&p, &o, PNP_ERR_INVALID_INPUT, "definitions with an unknown bit", NULL, __LINE__);
+
+  /* Shapes and pointers. */
+  p = problem_of(f, PNP_IMAGE_BEARINGS);
+  p.image_kind = (pnp_image_kind_t)7;
+  expect_error(&p, NULL, PNP_ERR_INVALID_INPUT, "image_kind = 7", NULL, __LINE__);
+  p = problem_of(f, PNP_IMAGE_BEARINGS);
+  p.image_points = NULL;
+  expect_error(&p, NULL, PNP_ERR_NULL_POINTER, "image_points = NULL", "image_points", __LINE__);
+  p = problem_of(f, PNP_IMAGE_BEARINGS);
+  p.object_points = NULL;
+  expect_error(&p, NULL, PNP_ERR_NULL_POINTER, "object_points = NULL", "object_points", __LINE__);
+  memset(&p, 0, sizeof p);
+  p.n = 3;
+  p.image_kind = PNP_IMAGE_NONE;
+  expect_error(&p, NULL, PNP_ERR_NULL_POINTER, "distance problem without matrices", NULL, __LINE__);
+
+  /* pnp_classify describes coincidences instead of failing, reports bad values, leaves the buffers alone. */
+  memset(&r, 0, sizeof r);
+  r.rotation.count = 77;
+  p = problem_of(f, PNP_IMAGE_BEARINGS);
+  memcpy(Mbad, f->M, sizeof Mbad);
+  for (i = 0; i < 3; ++i) Mbad[3 + i] = Mbad[i]; /* M2 = M1 */
+  p.object_points = Mbad;
+  CHECK_STATUS(pnp_classify(&p, NULL, &r), PNP_OK);
+  CHECK(r.configuration.points == PNP_POINTS_COINCIDENT, "classify M2 = M1: points %d", (int)r.configuration.points);
+  CHECK(r.configuration.rays == PNP_RAYS_GENERAL, "classify M2 = M1: rays %d", (int)r.configuration.rays);
+  CHECK(r.configuration.note_count >= 1 && r.configuration.note_count <= PNP_MAX_NOTES &&
+            r.configuration.notes[0][0] != '\0',
+        "classify M2 = M1: %zu notes", r.configuration.note_count);
+  p = problem_of(f, PNP_IMAGE_BEARINGS);
+  memcpy(Bbad, f->bearings, sizeof Bbad);
+  for (i = 0; i < 3; ++i) Bbad[6 + i] = -Bbad[3 + i]; /* m3 = -m2 */
+  p.image_points = Bbad;
+  CHECK_STATUS(pnp_classify(&p, NULL, &r), PNP_OK);
+  CHECK(r.configuration.rays == PNP_RAYS_COINCIDENT, "classify m3 = -m2: rays %d", (int)r.configuration.rays);
+  CHECK(r.configuration.points == PNP_POINTS_GENERAL, "classify m3 = -m2: points %d", (int)r.configuration.points);
+  memcpy(Mbad, f->M, sizeof Mbad);
+  Mbad[8] = NAN;
+  p = problem_of(f, PNP_IMAGE_BEARINGS);
+  p.object_points = Mbad;
+  CHECK_STATUS(pnp_classify(&p, NULL, &r), PNP_ERR_NOT_FINITE);
+  CHECK(strstr(r.message, "object_points") != NULL, "classify NaN: message \"%s\"", r.message);
+  CHECK(r.rotation.count == 77, "classify touched the buffers (count %zu)", r.rotation.count);
+  CHECK_STATUS(pnp_classify(NULL, NULL, &r), PNP_ERR_NULL_POINTER);
+  CHECK(r.message[0] != '\0', "%s", "classify(NULL): empty message");
+}
+
+/* pnp_classify on good input. */
+static void check_classify(const fixture* f) {
+  static pnp_result_t r;
+  pnp_problem_t p = problem_of(f, PNP_IMAGE_NORMALIZED);
+  g_section = "classify";
+  memset(&r, 0, sizeof r);
+  r.rotation.count = 77;
+  CHECK_STATUS(pnp_classify(&p, NULL, &r), PNP_OK);
+  CHECK(r.configuration.n == 3, "n %zu", r.configuration.n);
+  CHECK(r.configuration.points == PNP_POINTS_GENERAL, "points %d", (int)r.configuration.points);
+  CHECK(r.configuration.rays == PNP_RAYS_GENERAL, "rays %d", (int)r.configuration.rays);
+  CHECK(r.configuration.note_count <= PNP_MAX_NOTES, "note_count %zu", r.configuration.note_count);
+  CHECK(r.rotation.count == 77, "classify touched the buffers (count %zu)", r.rotation.count);
+  CHECK(r.message[0] == '\0', "message \"%s\" on success", r.message);
+}
+
+/* (a): version and status strings. */
+static void check_strings(void) {
+  int i, j;
+  g_section = "strings";
+  CHECK(strcmp(pnp_version(), PNP_VERSION_STRING) == 0, "pnp_version() \"%s\", header \"%s\"", pnp_version(),
+        PNP_VERSION_STRING);
+  for (i = 0; i < PNP_STATUS_COUNT; ++i) {
+    const char* name = pnp_status_name((pnp_status_t)i);
+    const char* text = pnp_status_string((pnp_status_t)i);
+    CHECK(name != NULL && name[0] != '\0', "status %d has no name", i);
+    CHECK(text != NULL && text[0] != '\0', "status %d has no description", i);
+    CHECK(name != NULL && strcmp(name, "unknown") != 0, "status %d is named \"unknown\"", i);
+    CHECK(text != NULL && strcmp(text, "unknown status") != 0, "status %d is described as unknown", i);
+    for (j = 0; j < i; ++j) {
+      const char* other = pnp_status_name((pnp_status_t)j);
+      CHECK(name == NULL || other == NULL || strcmp(name, other) != 0, "statuses %d and %d share the name \"%s\"", j,
+            i, name ? name : "(null)");
+    }
+    for (j = 0; name != NULL && name[j] != '\0'; ++j)
+      if (!((name[j] >= 'a' && name[j] <= 'z') || name[j] == '_')) break;
+    CHECK(name != NULL && name[j] == '\0', "status %d name \"%s\" is not lowercase_with_underscores", i,
+          name ? name : "(null)");
+  }
+  CHECK(strcmp(pnp_status_name(PNP_OK), "ok") == 0, "PNP_OK is named \"%s\"", pnp_status_name(PNP_OK));
+  CHECK(strcmp(pnp_status_name(PNP_ERR_NOT_FINITE), "not_finite") == 0, "PNP_ERR_NOT_FINITE is named \"%s\"",
+        pnp_status_name(PNP_ERR_NOT_FINITE));
+  CHECK(strcmp(pnp_status_string((pnp_status_t)-1), "unknown status") == 0, "status -1: \"%s\"",
+        pnp_status_string((pnp_status_t)-1));
+  CHECK(strcmp(pnp_status_string(PNP_STATUS_COUNT), "unknown status") == 0, "PNP_STATUS_COUNT: \"%s\"",
+        pnp_status_string(PNP_STATUS_COUNT));
+  CHECK(strcmp(pnp_status_name((pnp_status_t)-1), "unknown") == 0, "status -1 named \"%s\"",
+        pnp_status_name((pnp_status_t)-1));
+  CHECK(strcmp(pnp_status_name(PNP_STATUS_COUNT), "unknown") == 0, "PNP_STATUS_COUNT named \"%s\"",
+        pnp_status_name(PNP_STATUS_COUNT));
+  CHECK(strcmp(pnp_case_name(PNP_CASE_I), "i") == 0 && strcmp(pnp_case_name(PNP_CASE_II), "ii") == 0 &&
+            strcmp(pnp_case_name(PNP_CASE_III), "iii") == 0 && strcmp(pnp_case_name(PNP_CASE_IV), "iv") == 0,
+        "case names \"%s\" \"%s\" \"%s\" \"%s\"", pnp_case_name(PNP_CASE_I), pnp_case_name(PNP_CASE_II),
+        pnp_case_name(PNP_CASE_III), pnp_case_name(PNP_CASE_IV));
+  CHECK(strcmp(pnp_case_name((pnp_case_t)0), "") == 0, "case 0 named \"%s\"", pnp_case_name((pnp_case_t)0));
+  for (i = PNP_CASE_I; i <= PNP_CASE_IV; ++i)
+    CHECK(pnp_case_meaning((pnp_case_t)i)[0] != '\0', "case %d has no meaning", i);
+  CHECK(strcmp(pnp_case_meaning((pnp_case_t)5), "") == 0, "case 5 means \"%s\"", pnp_case_meaning((pnp_case_t)5));
+  {
+    pnp_options_t o;
+    pnp_options_default(&o);
+    CHECK(o.tolerance == 1e-9 && o.definitions == PNP_DEF_ALL, "defaults: tolerance %g definitions %u", o.tolerance,
+          o.definitions);
+  }
+}
+
+/* (e): the conversions X <-> x <-> (R, t). */
+static void check_conversions(const fixture* f) {
+  /* A scalene triangle in a generic pose, seen through normalized image points. */
+  const double M[9] = {0.3, -0.2, 0.1, 1.9, 0.4, -0.3, 0.6, 1.7, 0.5};
+  double axis[3] = {0.3, -0.5, 0.8}, R[9], t[3] = {0.15, -0.25, 5.0}, X[9], img[6], rays[9], depths[3];
+  double dist[3], depths2[3], R2[9], t2[3], Rm[9], tm[3], Rmm[9], tmm[3], Xm[9], big[10];
+  const double na = norm3(axis);
+  pnp_problem_t p;
+  pnp_status_t st;
+  int i;
+
+  g_section = "conversions";
+  for (i = 0; i < 3; ++i) axis[i] /= na;
+  axis_angle(axis, 0.7, R);
+  transform(3, M, R, t, X);
+  for (i = 0; i < 3; ++i) {
+    img[2 * i] = X[3 * i] / X[3 * i + 2];
+    img[2 * i + 1] = X[3 * i + 1] / X[3 * i + 2];
+  }
+  memset(&p, 0, sizeof p);
+  p.n = 3;
+  p.object_points = M;
+  p.image_kind = PNP_IMAGE_NORMALIZED;
+  p.image_points = img;
+
+  /* pnp_rays: normalized points get last coordinate 1; bearings come back as given. */
+  st = pnp_rays(&p, rays, 9);
+  CHECK_STATUS(st, PNP_OK);
+  for (i = 0; i < 3; ++i)
+    CHECK(near(rays[3 * i], img[2 * i], 1e-15) && near(rays[3 * i + 1], img[2 * i + 1], 1e-15) &&
+              rays[3 * i + 2] == 1.0,
+          "ray %d = (%.17g %.17g %.17g), image point (%.17g %.17g)", i, rays[3 * i], rays[3 * i + 1], rays[3 * i + 2],
+          img[2 * i], img[2 * i + 1]);
+  CHECK_STATUS(pnp_rays(&p, rays, 8), PNP_ERR_BUFFER_TOO_SMALL);
+  CHECK_STATUS(pnp_rays(&p, NULL, 9), PNP_ERR_NULL_POINTER);
+  CHECK_STATUS(pnp_rays(NULL, rays, 9), PNP_ERR_NULL_POINTER);
+  {
+    pnp_problem_t pb = problem_of(f, PNP_IMAGE_BEARINGS);
+    for (i = 0; i < 10; ++i) big[i] = -7;
+    CHECK_STATUS(pnp_rays(&pb, big, 10), PNP_OK);
+    CHECK(max_diff(big, f->bearings, 9) == 0, "bearing rays differ by %g", max_diff(big, f->bearings, 9));
+    CHECK(big[9] == -7, "pnp_rays wrote past 3n: %g", big[9]);
+    pb.image_kind = PNP_IMAGE_NONE;
+    CHECK_STATUS(pnp_rays(&pb, big, 10), PNP_ERR_INVALID_INPUT);
+  }
+  if (st != PNP_OK) return;
+
+  /* pose -> depths: x_i is the third coordinate of R M_i + t here. */
+  CHECK_STATUS(pnp_depths_from_pose(3, M, rays, R, t, depths), PNP_OK);
+  for (i = 0; i < 3; ++i)
+    CHECK(near(depths[i], X[3 * i + 2], 1e-12), "x_%d = %.17g, want %.17g", i + 1, depths[i], X[3 * i + 2]);
+
+  /* depths -> distances -> depths. */
+  CHECK_STATUS(pnp_distances_from_depths(3, rays, depths, dist), PNP_OK);
+  for (i = 0; i < 3; ++i)
+    CHECK(near(dist[i], norm3(X + 3 * i), 1e-12), "X_%d = %.17g, |R M + t| = %.17g", i + 1, dist[i],
+          norm3(X + 3 * i));
+  CHECK_STATUS(pnp_depths_from_distances(3, rays, dist, depths2), PNP_OK);
+  CHECK(max_diff(depths, depths2, 3) < 1e-12, "depths -> distances -> depths: max diff %g", max_diff(depths, depths2, 3));
+
+  /* depths -> pose, (3.5). */
+  CHECK_STATUS(pnp_pose_from_depths(3, M, rays, depths, R2, t2), PNP_OK);
+  CHECK(max_diff(R, R2, 9) < 1e-12, "pose -> depths -> pose: |dR| = %g", max_diff(R, R2, 9));
+  CHECK(max_diff(t, t2, 3) < 1e-12, "pose -> depths -> pose: |dt| = %g (t2 = %.17g %.17g %.17g)", max_diff(t, t2, 3),
+        t2[0], t2[1], t2[2]);
+
+  /* The mirror pose: a reflection that agrees with the pose on the triangle's plane. */
+  CHECK_STATUS(pnp_mirror_pose(M, R, t, Rm, tm), PNP_OK);
+  CHECK(near(det3(Rm), -1, 1e-12), "det of the mirror = %.17g", det3(Rm));
+  CHECK(orthonormality_error(Rm) < 1e-12, "mirror |R R^T - I| = %g", orthonormality_error(Rm));
+  transform(3, M, Rm, tm, Xm);
+  CHECK(max_diff(X, Xm, 9) < 1e-12, "the mirror moves a point of the plane M1M2M3 by %g", max_diff(X, Xm, 9));
+  CHECK_STATUS(pnp_mirror_pose(M, Rm, tm, Rmm, tmm), PNP_OK);
+  CHECK(max_diff(R, Rmm, 9) < 1e-12 && max_diff(t, tmm, 3) < 1e-12, "mirroring twice: |dR| %g |dt| %g",
+        max_diff(R, Rmm, 9), max_diff(t, tmm, 3));
+
+  /* Pointers and counts. */
+  CHECK_STATUS(pnp_depths_from_pose(3, NULL, rays, R, t, depths), PNP_ERR_NULL_POINTER);
+  CHECK_STATUS(pnp_depths_from_pose(3, M, rays, R, t, NULL), PNP_ERR_NULL_POINTER);
+  CHECK_STATUS(pnp_distances_from_depths(3, rays, NULL, dist), PNP_ERR_NULL_POINTER);
+  CHECK_STATUS(pnp_depths_from_distances(3, NULL, dist, depths2), PNP_ERR_NULL_POINTER);
+  CHECK_STATUS(pnp_pose_from_depths(3, M, rays, depths, NULL, t2), PNP_ERR_NULL_POINTER);
+  CHECK_STATUS(pnp_pose_from_depths(2, M, rays, depths, R2, t2), PNP_ERR_INVALID_COUNT);
+  CHECK_STATUS(pnp_pose_from_depths(SIZE_MAX, M, rays, depths, R2, t2), PNP_ERR_INVALID_COUNT);
+  CHECK_STATUS(pnp_distances_from_depths(SIZE_MAX, rays, depths, dist), PNP_ERR_INVALID_COUNT);
+  CHECK_STATUS(pnp_mirror_pose(NULL, R, t, Rm, tm), PNP_ERR_NULL_POINTER);
+  {
+    /* Collinear first three points: no pose. */
+    const double L[9] = {0, 0, 0, 1, 0, 0, 2, 0, 0};
+    const double ones[3] = {1, 1, 1};
+    const double lr[9] = {0, 0, 1, 0.1, 0, 1, 0.2, 0, 1};
+    st = pnp_pose_from_depths(3, L, lr, ones, R2, t2);
+    CHECK(st != PNP_OK, "pose_from_depths on collinear points returned %s", pnp_status_name(st));
+  }
+}
+
+/* (f): Theorem 3 constructions, solved back. */
+static void check_theorem3_case(const double T[9], double h, int want_case, int want_vertex, const char* label) {
+  static full_result fr;
+  pnp_theorem3_t c;
+  pnp_problem_t p;
+  pnp_status_t st;
+  double X[9], nrm[3], e1[3], e2[3], gap[3], cc[3];
+  size_t k, j;
+  int i;
+
+  g_section = label;
+  st = pnp_construct_theorem3(T, h, &c);
+  CHECK_STATUS(st, PNP_OK);
+  CHECK(c.message[0] == '\0', "message \"%s\" on success", c.message);
+  if (st != PNP_OK) {
+    fprintf(stderr, "    construct_theorem3: %s\n", c.message);
+    return;
+  }
+  CHECK(c.case_number == want_case, "case_number %d, want %d", c.case_number, want_case);
+  CHECK(c.right_angle_vertex == want_vertex, "right_angle_vertex %d, want %d", c.right_angle_vertex, want_vertex);
+  CHECK(c.solution_count == 4, "solution_count %zu", c.solution_count);
+  CHECK(c.geometric_count == (want_case == 1 ? 4 : 2), "geometric_count %d", c.geometric_count);
+
+  /* O = G + h n with n the plane normal. */
+  sub3(T + 3, T, e1);
+  sub3(T + 6, T, e2);
+  cross3(e1, e2, nrm);
+  sub3(c.center, c.foot, gap);
+  CHECK(near(norm3(gap), fabs(h), 1e-12), "|O - G| = %.17g, |h| = %g", norm3(gap), fabs(h));
+  CHECK(angle3(gap, nrm) < 1e-12 || angle3(gap, nrm) > acos(-1.0) - 1e-12, "O - G is not normal to the plane (%g)",
+        angle3(gap, nrm));
+
+  /* The camera sits at O and sees the bearings. */
+  mat_t_vec(c.camera_R, c.camera_t, cc);
+  for (i = 0; i < 3; ++i) cc[i] = -cc[i];
+  CHECK(max_diff(cc, c.center, 3) < 1e-12, "camera centre (%.17g %.17g %.17g), O (%.17g %.17g %.17g)", cc[0], cc[1],
+        cc[2], c.center[0], c.center[1], c.center[2]);
+  CHECK(orthonormality_error(c.camera_R) < 1e-12 && near(det3(c.camera_R), 1, 1e-12), "camera R not a rotation");
+  transform(3, T, c.camera_R, c.camera_t, X);
+  for (i = 0; i < 3; ++i)
+    CHECK(angle3(X + 3 * i, c.bearings + 3 * i) < 1e-12, "bearing %d off by %g", i, angle3(X + 3 * i, c.bearings + 3 * i));
+
+  /* Each constructed solution solves the problem. */
+  for (k = 0; k < c.solution_count && k < 4; ++k) {
+    CHECK(orthonormality_error(c.R[k]) < 1e-12 && near(det3(c.R[k]), 1, 1e-12), "constructed R %zu not a rotation",
+          k);
+    transform(3, T, c.R[k], c.t[k], X);
+    for (i = 0; i < 3; ++i) {
+      CHECK(angle3(X + 3 * i, c.bearings + 3 * i) < 1e-9, "constructed solution %zu: ray %d off by %g", k, i,
+            angle3(X + 3 * i, c.bearings + 3 * i));
+      CHECK(near(norm3(X + 3 * i), c.distances[k][i], 1e-9), "constructed solution %zu: |R M + t| %.17g, X %.17g",
+            k, norm3(X + 3 * i), c.distances[k][i]);
+      CHECK(c.distances[k][i] > 0, "constructed solution %zu: X_%d = %g", k, i + 1, c.distances[k][i]);
+    }
+  }
+
+  /* Solving its bearings finds exactly the constructed solutions. This is case (ii), a double root. */
+  memset(&p, 0, sizeof p);
+  p.n = 3;
+  p.object_points = T;
+  p.image_kind = PNP_IMAGE_BEARINGS;
+  p.image_points = c.bearings;
+  prepare(&fr);
+  st = pnp_solve(&p, NULL, &fr.result);
+  CHECK_STATUS(st, PNP_OK);
+  CHECK(fr.result.rotation.count == 4 && fr.result.distance.count == 4 && fr.result.orthogonal.count == 8,
+        "counts %zu %zu %zu, want 4 4 8", fr.result.distance.count, fr.result.rotation.count,
+        fr.result.orthogonal.count);
+  for (k = 0; k < c.solution_count && k < 4; ++k) {
+    int found = 0, found_d = 0;
+    for (j = 0; j < fr.result.rotation.count && j < PNP_MAX_SOLUTIONS; ++j)
+      if (same_pose(&fr.rot[j], c.R[k], c.t[k], 1e-9)) ++found;
+    for (j = 0; j < fr.result.distance.count && j < PNP_MAX_SOLUTIONS; ++j)
+      if (max_diff(fr.dist_distances + 3 * j, c.distances[k], 3) < 1e-9) ++found_d;
+    CHECK(found == 1, "constructed pose %zu matches %d rotation solutions", k, found);
+    CHECK(found_d == 1, "constructed distances %zu (%.12f %.12f %.12f) match %d distance solutions", k,
+          c.distances[k][0], c.distances[k][1], c.distances[k][2], found_d);
+  }
+  for (j = 0; j < fr.result.rotation.count && j < PNP_MAX_SOLUTIONS; ++j)
+    CHECK(fr.rot[j].residual < 1e-12, "rotation solution %zu residual %g", j, fr.rot[j].residual);
+}
+
+static void check_theorem3(void) {
+  /* Scalene and acute, in a shifted plane. */
+  const double acute[9] = {0.3, -0.2, 0.5, 2.3, -0.2, 0.5, 1.05, 1.3, 0.5};
+  /* A right angle at M1. */
+  const double right[9] = {0, 0, 0, 2, 0, 0, 0, 1.5, 0};
+  const double line[9] = {0, 0, 0, 1, 1, 1, 2, 2, 2};
+  pnp_theorem3_t c;
+  const double pi = acos(-1.0);
+  double equilateral[9];
+  int i;
+
+  check_theorem3_case(acute, 3.0, 1, -1, "theorem 3, acute");
+  check_theorem3_case(right, 3.0, 2, 0, "theorem 3, right angle");
+
+  g_section = "theorem 3, bad input";
+  CHECK_STATUS(pnp_construct_theorem3(acute, 3.0, NULL), PNP_ERR_NULL_POINTER);
+  CHECK_STATUS(pnp_construct_theorem3(NULL, 3.0, &c), PNP_ERR_NULL_POINTER);
+  CHECK(c.message[0] != '\0', "%s", "empty message for a NULL triangle");
+  CHECK_STATUS(pnp_construct_theorem3(acute, 0.0, &c), PNP_ERR_INVALID_INPUT);
+  CHECK(c.message[0] != '\0', "%s", "empty message for h = 0");
+  CHECK_STATUS(pnp_construct_theorem3(line, 3.0, &c), PNP_ERR_INVALID_INPUT);
+  CHECK(c.message[0] != '\0', "%s", "empty message for collinear points");
+  /* Equilateral, circumradius 1: four positive solutions iff h > sqrt(2). */
+  for (i = 0; i < 3; ++i) {
+    equilateral[3 * i] = cos(2 * pi * i / 3);
+    equilateral[3 * i + 1] = sin(2 * pi * i / 3);
+    equilateral[3 * i + 2] = 0;
+  }
+  CHECK_STATUS(pnp_construct_theorem3(equilateral, 1.0, &c), PNP_ERR_INVALID_INPUT);
+  CHECK(c.message[0] != '\0', "%s", "empty message for h too small");
+  CHECK_STATUS(pnp_construct_theorem3(equilateral, 1.5, &c), PNP_OK);
+  CHECK(c.solution_count == 4, "equilateral h = 1.5: %zu solutions", c.solution_count);
+}
+
+int main(void) {
+  fixture f;
+  make_equilateral(&f);
+  check_strings();
+  check_equilateral_solutions(&f, PNP_IMAGE_BEARINGS, "equilateral, bearings");
+  check_equilateral_solutions(&f, PNP_IMAGE_NORMALIZED, "equilateral, normalized");
+  check_equilateral_solutions(&f, PNP_IMAGE_PIXELS, "equilateral, pixels");
+  check_distance_problem(&f);
+  check_classify(&f);
+  check_buffers(&f);
+  check_bad_input(&f);
+  check_conversions(&f);
+  check_theorem3();
+  printf("%d passed, %d failed\n", g_passed, g_failed);
+  return g_failed == 0 ? 0 : 1;
+}

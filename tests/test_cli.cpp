@@ -1,0 +1,337 @@
+// The `pnpkit` command-line tool, run as a user would run it (PNPKIT_CLI_PATH).
+#include <catch2/catch.hpp>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "pnpkit/version.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+
+std::string quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    if (c == '\'') {
+      out += "'\\''";
+    } else {
+      out += c;
+    }
+  }
+  return out + "'";
+}
+
+std::string cli() { return quote(PNPKIT_CLI_PATH); }
+std::string example(const std::string& name) { return quote(std::string(PNPKIT_EXAMPLES_DIR) + "/" + name); }
+
+// A scratch directory for one test, removed at the end.
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    static std::atomic<int> counter{0};
+    path = fs::temp_directory_path() /
+           ("pnpkit_cli_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+    fs::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+  std::string write(const std::string& name, const std::string& text) const {
+    const fs::path p = path / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+};
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+struct Run {
+  int status = -1;
+  std::string out;
+  std::string err;
+  std::vector<std::string> lines() const {
+    std::vector<std::string> v;
+    std::istringstream in(out);
+    for (std::string l; std::getline(in, l);) v.push_back(l);
+    return v;
+  }
+  std::vector<Json> results() const {
+    std::vector<Json> v;
+    for (const std::string& l : lines()) {
+      INFO("line: " << l);
+      v.push_back(Json::parse(l));
+    }
+    return v;
+  }
+};
+
+// Runs a shell command line, capturing stdout, stderr and the exit status.
+Run run(const std::string& command) {
+  TempDir dir;
+  const std::string out = (dir.path / "stdout").string();
+  const std::string err = (dir.path / "stderr").string();
+  const int raw = std::system(("(" + command + ") >" + quote(out) + " 2>" + quote(err)).c_str());
+  Run r;
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  r.out = read_file(out);
+  r.err = read_file(err);
+  return r;
+}
+
+#define REQUIRE_STATUS(r, s)                                             \
+  do {                                                                   \
+    INFO("stdout:\n" << (r).out << "stderr:\n" << (r).err);              \
+    REQUIRE((r).status == (s));                                          \
+  } while (false)
+
+}  // namespace
+
+TEST_CASE("cli: examples/equilateral.jsonl solves every line, 4/4/8 for images", "[cli]") {
+  const Run r = run(cli() + " solve " + example("equilateral.jsonl"));
+  REQUIRE_STATUS(r, 0);
+  const std::vector<Json> results = r.results();
+  REQUIRE(results.size() == 4);
+  const std::vector<std::string> ids = {"equilateral-normalized", "equilateral-pixels", "equilateral-bearings",
+                                        "equilateral-distances"};
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const Json& j = results[i];
+    INFO(j.dump());
+    REQUIRE(j.at("id") == ids[i]);
+    REQUIRE_FALSE(j.contains("error"));
+    REQUIRE(j.at("configuration").at("n") == 3);
+    REQUIRE(j.at("distance").at("count") == 4);
+    if (i < 3) {
+      REQUIRE(j.at("rotation").at("count") == 4);
+      REQUIRE(j.at("orthogonal").at("count") == 8);
+    } else {
+      REQUIRE_FALSE(j.contains("rotation"));
+      REQUIRE_FALSE(j.contains("orthogonal"));
+    }
+  }
+  // Each result is one compact line.
+  for (const std::string& l : r.lines()) REQUIRE(l.find("\": ") == std::string::npos);
+}
+
+TEST_CASE("cli: standard input, with or without \"-\", gives the same output", "[cli]") {
+  const Run a = run(cli() + " solve " + example("equilateral.jsonl"));
+  const Run b = run(cli() + " solve < " + example("equilateral.jsonl"));
+  const Run c = run("cat " + example("equilateral.jsonl") + " | " + cli() + " solve -");
+  REQUIRE_STATUS(b, 0);
+  REQUIRE_STATUS(c, 0);
+  REQUIRE(a.out == b.out);
+  REQUIRE(a.out == c.out);
+}
+
+TEST_CASE("cli: bad lines give error objects and the lines after them are still solved", "[cli]") {
+  const Run r = run(cli() + " solve " + example("bad.jsonl"));
+  REQUIRE_STATUS(r, 1);
+  const std::vector<Json> results = r.results();
+  // id, or null for a line whose id cannot be read, and the error code ("" for a solved line).
+  const std::vector<std::pair<Json, std::string>> expected = {
+      {"good-normalized", ""},
+      {"typo", "invalid_input"},
+      {nullptr, "parse_error"},
+      {"short", "invalid_input"},
+      {"both-sides", "invalid_input"},
+      {"zero-tolerance", "invalid_tolerance"},
+      {"coincident-points", "coincident_points"},
+      {"coincident-rays", "coincident_rays"},
+      {"huge", "not_finite"},
+      {"zero-focal", "invalid_intrinsics"},
+      {"bad-definition", "invalid_input"},
+      {"good-bearings", ""},
+      {"missing-fy", "invalid_input"},
+      {"good-distances", ""},
+  };
+  REQUIRE(results.size() == expected.size());  // the blank line is skipped
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const Json& j = results[i];
+    INFO("result " << i << ": " << j.dump());
+    REQUIRE(j.at("id") == expected[i].first);
+    if (expected[i].second.empty()) {
+      REQUIRE_FALSE(j.contains("error"));
+      REQUIRE(j.at("distance").at("count") == 4);
+    } else {
+      REQUIRE(j.size() == 2);
+      REQUIRE(j.at("error").at("code") == expected[i].second);
+      REQUIRE(j.at("error").at("message").is_string());
+      REQUIRE_FALSE(j.at("error").at("message").get<std::string>().empty());
+    }
+  }
+  REQUIRE_THAT(results[1].at("error").at("message").get<std::string>(), Catch::Contains("\"tolerence\""));
+  // The parse error gives the line of the file it is on.
+  REQUIRE_THAT(results[2].at("error").at("message").get<std::string>(), Catch::StartsWith("parse error at line 3,"));
+  REQUIRE_THAT(results[3].at("error").at("message").get<std::string>(),
+               Catch::Contains("image_points has 2 rows but object_points has 3"));
+  REQUIRE_THAT(results[8].at("error").at("message").get<std::string>(), Catch::Contains("object_points[0][0]"));
+  REQUIRE_THAT(results[10].at("error").at("message").get<std::string>(), Catch::Contains("\"projective\""));
+  REQUIRE_THAT(results[12].at("error").at("message").get<std::string>(), Catch::Contains("intrinsics.fy is missing"));
+}
+
+TEST_CASE("cli: a malformed line is parse_error, and exit status 1", "[cli]") {
+  TempDir dir;
+  const std::string file = dir.write("in.jsonl", "{\"id\": \"x\", \"object_points\": [[1, 2, 3]] oops\n");
+  const Run r = run(cli() + " solve " + quote(file));
+  REQUIRE_STATUS(r, 1);
+  const std::vector<Json> results = r.results();
+  REQUIRE(results.size() == 1);
+  REQUIRE(results[0].at("id").is_null());
+  REQUIRE(results[0].at("error").at("code") == "parse_error");
+  REQUIRE_THAT(results[0].at("error").at("message").get<std::string>(), Catch::Contains("line 1, column"));
+}
+
+TEST_CASE("cli: a pretty-printed document is accepted", "[cli]") {
+  std::ifstream in(std::string(PNPKIT_EXAMPLES_DIR) + "/equilateral.jsonl");
+  std::vector<Json> problems;
+  for (std::string l; std::getline(in, l);) {
+    if (!l.empty()) problems.push_back(Json::parse(l));
+  }
+  REQUIRE(problems.size() >= 3);
+  TempDir dir;
+
+  SECTION("one object") {
+    const std::string file = dir.write("one.json", "\n" + problems[1].dump(2) + "\n\n");
+    const Run r = run(cli() + " solve " + quote(file));
+    REQUIRE_STATUS(r, 0);
+    const std::vector<Json> results = r.results();
+    REQUIRE(results.size() == 1);
+    REQUIRE(results[0].at("id") == problems[1].at("id"));
+    REQUIRE(results[0].at("rotation").at("count") == 4);
+  }
+  SECTION("an array of objects, from standard input") {
+    const std::string file = dir.write("list.json", Json(problems).dump(4));
+    const Run r = run(cli() + " solve < " + quote(file));
+    REQUIRE_STATUS(r, 0);
+    const std::vector<Json> results = r.results();
+    REQUIRE(results.size() == problems.size());
+    for (std::size_t i = 0; i < problems.size(); ++i) REQUIRE(results[i].at("id") == problems[i].at("id"));
+  }
+  SECTION("a pretty-printed document with a bad field still echoes its id") {
+    Json bad = problems[0];
+    bad["tolerence"] = 1;
+    const std::string file = dir.write("bad.json", bad.dump(2));
+    const Run r = run(cli() + " solve " + quote(file));
+    REQUIRE_STATUS(r, 1);
+    const std::vector<Json> results = r.results();
+    REQUIRE(results.size() == 1);
+    REQUIRE(results[0].at("id") == problems[0].at("id"));
+    REQUIRE(results[0].at("error").at("code") == "invalid_input");
+  }
+  SECTION("JSON Lines with blank lines") {
+    const std::string file =
+        dir.write("blank.jsonl", "\n  \n" + problems[0].dump() + "\n\n\t\n" + problems[2].dump() + "\r\n\n");
+    const Run r = run(cli() + " solve " + quote(file));
+    REQUIRE_STATUS(r, 0);
+    const std::vector<Json> results = r.results();
+    REQUIRE(results.size() == 2);
+    REQUIRE(results[0].at("id") == problems[0].at("id"));
+    REQUIRE(results[1].at("id") == problems[2].at("id"));
+  }
+  SECTION("empty input") {
+    const std::string file = dir.write("empty.jsonl", "");
+    const Run r = run(cli() + " solve " + quote(file));
+    REQUIRE_STATUS(r, 0);
+    REQUIRE(r.out.empty());
+  }
+}
+
+TEST_CASE("cli: usage errors exit 2", "[cli]") {
+  for (const std::string args : {"", "frobnicate", "--frobnicate", "solve --frobnicate",
+                                  "solve /nonexistent/pnpkit/problems.jsonl", "solve a.jsonl b.jsonl",
+                                  "construct", "construct --triangle 1 0 0 0 1 0", "construct --height 2",
+                                  "construct --triangle 1 0 0 0 1 0 0 0 x --height 2",
+                                  "construct --triangle 1 0 0 0 1 0 0 0 1 --height", "construct --bogus"}) {
+    INFO("pnpkit " << args);
+    const Run r = run(cli() + " " + args + " < /dev/null");
+    REQUIRE_STATUS(r, 2);
+    REQUIRE(r.out.empty());
+    REQUIRE_FALSE(r.err.empty());
+  }
+}
+
+TEST_CASE("cli: construct piped into solve gives four rotation solutions", "[cli]") {
+  const std::string triangle = " --triangle 1 0 0 -0.5 0.8660254037844386 0 -0.5 -0.8660254037844386 0";
+  const Run c = run(cli() + " construct" + triangle + " --height 2");
+  REQUIRE_STATUS(c, 0);
+  const std::vector<Json> lines = c.results();
+  REQUIRE(lines.size() == 1);
+  const Json& p = lines[0];
+  INFO(p.dump());
+  REQUIRE(p.at("id") == "theorem3");
+  REQUIRE(p.at("object_points").size() == 3);
+  REQUIRE(p.at("bearings").size() == 3);
+  REQUIRE(p.at("construction").at("case") == 1);
+  REQUIRE(p.at("construction").at("foot").size() == 3);
+  REQUIRE(p.at("construction").at("center").size() == 3);
+  REQUIRE(p.at("construction").at("distances").size() == 4);
+  REQUIRE(p.at("construction").at("geometric_count").is_number_integer());
+
+  const Run s = run(cli() + " construct" + triangle + " --height 2 --id mine | " + cli() + " solve");
+  REQUIRE_STATUS(s, 0);
+  const std::vector<Json> results = s.results();
+  REQUIRE(results.size() == 1);
+  INFO(results[0].dump());
+  REQUIRE(results[0].at("id") == "mine");
+  REQUIRE(results[0].at("rotation").at("count") == 4);
+  REQUIRE(results[0].at("distance").at("count") == 4);
+
+  SECTION("a right triangle, negative numbers and a negative height") {
+    const Run r = run(cli() + " construct --triangle -1 0 0 0 -2 0 3 0 0 --height -4 | " + cli() + " solve -");
+    REQUIRE_STATUS(r, 0);
+    const std::vector<Json> rr = r.results();
+    REQUIRE(rr.size() == 1);
+    INFO(rr[0].dump());
+    REQUIRE(rr[0].at("rotation").at("count") == 4);
+  }
+}
+
+TEST_CASE("cli: construct with a height too small exits 1 with an error object", "[cli]") {
+  const Run r = run(cli() +
+                    " construct --triangle 1 0 0 -0.5 0.8660254037844386 0 -0.5 -0.8660254037844386 0 --height 1"
+                    " --id low");
+  REQUIRE_STATUS(r, 1);
+  const std::vector<Json> results = r.results();
+  REQUIRE(results.size() == 1);
+  INFO(results[0].dump());
+  REQUIRE(results[0].at("id") == "low");
+  REQUIRE(results[0].at("error").at("code") == "invalid_input");
+  REQUIRE_FALSE(results[0].at("error").at("message").get<std::string>().empty());
+
+  const Run collinear = run(cli() + " construct --triangle 0 0 0 1 0 0 2 0 0 --height 3");
+  REQUIRE_STATUS(collinear, 1);
+  REQUIRE(collinear.results().at(0).at("error").at("code") == "invalid_input");
+}
+
+TEST_CASE("cli: --version and --help", "[cli]") {
+  const Run v = run(cli() + " --version");
+  REQUIRE_STATUS(v, 0);
+  REQUIRE(v.out == std::string("pnpkit ") + PNP_VERSION_STRING + "\n");
+
+  for (const std::string args : {"--help", "solve --help", "construct --help"}) {
+    INFO("pnpkit " << args);
+    const Run h = run(cli() + " " + args);
+    REQUIRE_STATUS(h, 0);
+    REQUIRE_THAT(h.out, Catch::Contains("Usage"));
+  }
+  REQUIRE_THAT(run(cli() + " --help").out, Catch::Contains("construct"));
+  REQUIRE_THAT(run(cli() + " construct --help").out, Catch::Contains("--height"));
+  REQUIRE_THAT(run(cli() + " solve --help").out, Catch::Contains("bearings"));
+}
