@@ -144,14 +144,20 @@ OrderedJson list(const std::vector<double>& xs) {
   return out;
 }
 
-OrderedJson distance_solution(const DistanceSolution& s) {
-  OrderedJson o = OrderedJson::object();
-  o["distances"] = list(s.distances);
+// The fields every solution carries after its unknowns.
+template <class S>
+void ratios_residual_case(OrderedJson& o, const S& s) {
   o["y2"] = s.y2;
   o["y3"] = s.y3;
   o["residual"] = s.residual;
   o["case"] = case_name(s.p3p_case);
   o["case_meaning"] = case_meaning(s.p3p_case);
+}
+
+OrderedJson distance_solution(const DistanceSolution& s) {
+  OrderedJson o = OrderedJson::object();
+  o["distances"] = list(s.distances);
+  ratios_residual_case(o, s);
   return o;
 }
 
@@ -166,11 +172,7 @@ OrderedJson pose_solution(const PoseSolution& s, bool orthogonal) {
   }
   o["depths"] = list(s.depths);
   o["distances"] = list(s.distances);
-  o["y2"] = s.y2;
-  o["y3"] = s.y3;
-  o["residual"] = s.residual;
-  o["case"] = case_name(s.p3p_case);
-  o["case_meaning"] = case_meaning(s.p3p_case);
+  ratios_residual_case(o, s);
   return o;
 }
 

@@ -553,57 +553,24 @@ pnp_status_t copy_out(const std::vector<double>& v, std::size_t n, double* out) 
 
 extern "C" {
 
+// The C++ name functions answer for every int, in range or not, and never throw.
 const char* pnp_status_string(pnp_status_t status) {
-  try {
-    const int code = raw_enum(status);
-    if (code < 0 || code >= PNP_STATUS_COUNT) return "unknown status";
-    const char* s = pnpkit::status_description(static_cast<pnpkit::Status>(code));
-    return s != nullptr ? s : "unknown status";
-  } catch (...) {
-    return "unknown status";
-  }
+  return pnpkit::status_description(static_cast<pnpkit::Status>(raw_enum(status)));
 }
 
-const char* pnp_status_name(pnp_status_t status) {
-  try {
-    const int code = raw_enum(status);
-    if (code < 0 || code >= PNP_STATUS_COUNT) return "unknown";
-    const char* s = pnpkit::status_name(static_cast<pnpkit::Status>(code));
-    return s != nullptr ? s : "unknown";
-  } catch (...) {
-    return "unknown";
-  }
-}
+const char* pnp_status_name(pnp_status_t status) { return pnpkit::status_name(static_cast<pnpkit::Status>(raw_enum(status))); }
 
 const char* pnp_version(void) { return PNP_VERSION_STRING; }
 
 void pnp_options_default(pnp_options_t* options) {
   if (options == nullptr) return;
-  options->tolerance = 1e-9;
+  options->tolerance = pnpkit::Options{}.tolerance;
   options->definitions = PNP_DEF_ALL;
 }
 
-const char* pnp_case_name(pnp_case_t c) {
-  try {
-    const int code = raw_enum(c);
-    if (code < PNP_CASE_I || code > PNP_CASE_IV) return "";
-    const char* s = pnpkit::case_name(static_cast<pnpkit::P3PCase>(code));
-    return s != nullptr ? s : "";
-  } catch (...) {
-    return "";
-  }
-}
+const char* pnp_case_name(pnp_case_t c) { return pnpkit::case_name(static_cast<pnpkit::P3PCase>(raw_enum(c))); }
 
-const char* pnp_case_meaning(pnp_case_t c) {
-  try {
-    const int code = raw_enum(c);
-    if (code < PNP_CASE_I || code > PNP_CASE_IV) return "";
-    const char* s = pnpkit::case_meaning(static_cast<pnpkit::P3PCase>(code));
-    return s != nullptr ? s : "";
-  } catch (...) {
-    return "";
-  }
-}
+const char* pnp_case_meaning(pnp_case_t c) { return pnpkit::case_meaning(static_cast<pnpkit::P3PCase>(raw_enum(c))); }
 
 pnp_status_t pnp_solve(const pnp_problem_t* problem, const pnp_options_t* options, pnp_result_t* result) {
   if (result == nullptr) return PNP_ERR_NULL_POINTER;
