@@ -8,7 +8,10 @@ namespace pnpkit::p3p {
 
 namespace {
 
-// The polynomials of (5.5) in y = y2, for unit rays.
+// The polynomials of (5.5), for unit rays, in the shifted unknowns z = y2 - 1 and w = y3 - 1.
+// The shift keeps the digits of a small, distant triangle, where every depth ratio is near 1 and
+// the coefficients in y2 would come from cosines near 1; in z they come from q_ij = |b_i - b_j|^2:
+//   |u|^2 = q12 + q12 z + z^2,   m1.u = -q12/2 + c12 z,   m3.u = (q13 - q23)/2 + c23 z.
 struct Elimination {
   const TripleData& q;
   double A, k;
@@ -18,15 +21,20 @@ struct Elimination {
         A((data.d12 * data.d12 + data.d13 * data.d13 - data.d23 * data.d23) / (2 * data.d12 * data.d12)),
         k((data.d13 * data.d13) / (data.d12 * data.d12)) {}
 
-  double u2(double y) const { return (y - 2 * q.c12) * y + 1; }            // |u|^2
-  double N(double y) const { return (A * y + q.c12 * (1 - 2 * A)) * y + (A - 1); }  // A|u|^2 + m1.u
+  double u2(double z) const { return q.q12 + (q.q12 + z) * z; }  // |u|^2
+  // N = A|u|^2 + m1.u, as ascending coefficients in z.
+  std::array<double, 3> N_coefficients() const { return {A * q.q12 - q.q12 / 2, A * q.q12 + q.c12, A}; }
+  double N(double z) const {
+    const auto n = N_coefficients();
+    return (n[2] * z + n[1]) * z + n[0];
+  }
 
-  // E(y) = N^2 - 2 N (m3.u) c13 + (1 - k|u|^2)(m3.u)^2, expanded in ascending powers of y.
+  // E = N^2 - 2 N (m3.u) c13 + (1 - k|u|^2)(m3.u)^2, expanded in ascending powers of z.
   poly::Quartic E() const {
-    const double n0 = A - 1, n1 = q.c12 * (1 - 2 * A), n2 = A;
-    const double s0 = -q.c13, s1 = q.c23;
-    const double v0 = 1 - k, v1 = 2 * k * q.c12, v2 = -k;  // 1 - k|u|^2
-    const double ss0 = s0 * s0, ss1 = 2 * s0 * s1, ss2 = s1 * s1;  // (m3.u)^2
+    const auto [n0, n1, n2] = N_coefficients();
+    const double s0 = (q.q13 - q.q23) / 2, s1 = q.c23;                   // m3.u
+    const double v0 = 1 - k * q.q12, v1 = -k * q.q12, v2 = -k;          // 1 - k|u|^2
+    const double ss0 = s0 * s0, ss1 = 2 * s0 * s1, ss2 = s1 * s1;        // (m3.u)^2
     const double ns0 = n0 * s0, ns1 = n0 * s1 + n1 * s0, ns2 = n1 * s1 + n2 * s0, ns3 = n2 * s1;
     const double c = -2 * q.c13;
     return {n0 * n0 + c * ns0 + v0 * ss0,
@@ -42,14 +50,15 @@ class Collector {
  public:
   Collector(const TripleData& data, double tolerance) : q_(data), tolerance_(tolerance) {}
 
-  // A candidate (y2, y3): x1 from (5.2), then X = x1 (1, y2, y3) along unit rays.
-  void add(double y2, double y3, const Elimination& e) {
-    if (!(y2 > 0) || !(y3 > 0)) return;
-    const double x1 = q_.d12 / std::sqrt(e.u2(y2));
-    const Polished p = polish_distances(q_, Eigen::Vector3d(x1, y2 * x1, y3 * x1));
+  // A candidate y2 = 1 + z, y3 = 1 + w: x1 from (5.2), then X = x1 (1, y2, y3) along unit rays.
+  void add(double z, double w, const Elimination& e) {
+    if (!(z > -1) || !(w > -1)) return;
+    const double x1 = q_.d12 / std::sqrt(e.u2(z));
+    const Polished p = polish_distances(q_, Eigen::Vector3d(x1, x1 + z * x1, x1 + w * x1));
     if (!(p.X.minCoeff() > 0) || !(p.residual <= tolerance_)) return;
-    // Two candidates are one solution when they agree within tolerance, or within their
-    // estimated errors (Newton converges slowly near a double solution).
+    // Two candidates are one solution when they agree within tolerance or within their estimated
+    // errors. Near a double solution those errors are O(sqrt eps): two candidates closer than that
+    // are roundings of one solution, not two that double precision can tell apart.
     for (int i = 0; i < count_; ++i) {
       const double gap = (p.X - found_[i].X).cwiseAbs().maxCoeff();
       if (gap <= tolerance_ * p.X.cwiseAbs().maxCoeff() + 2 * (p.error_estimate + found_[i].error_estimate)) {
@@ -60,18 +69,19 @@ class Collector {
     if (count_ < kCapacity) found_[count_++] = p;
   }
 
-  // Case (ii) (C2): both roots y3 of y3^2 - 2 c13 y3 + 1 - k|u|^2 = 0 at this y2.
-  void add_shared_ratio(double y2, const Elimination& e) {
-    std::array<double, 2> y3{};
-    const int n = poly::quadratic_roots(1.0, -2 * q_.c13, 1 - e.k * e.u2(y2), y3);
-    for (int i = 0; i < n; ++i) add(y2, y3[i], e);
+  // Case (ii) (C2): both roots y3 of y3^2 - 2 c13 y3 + 1 - k|u|^2 = 0 at this y2; in w = y3 - 1,
+  // w^2 + q13 w + q13 - k|u|^2 = 0.
+  void add_shared_ratio(double z, const Elimination& e) {
+    std::array<double, 2> w{};
+    const int n = poly::quadratic_roots(1.0, q_.q13, q_.q13 - e.k * e.u2(z), w);
+    for (int i = 0; i < n; ++i) add(z, w[i], e);
   }
 
-  // Case (i): a root y2 of E. Its y3 is a root of the same quadratic (|w|^2 = k|u|^2 at this y2);
+  // Case (i): a root of E. Its y3 is a root of the same quadratic (|w|^2 = k|u|^2 at this y2);
   // (C1) would pick one as N / (m3.u), but that quotient is 0/0 at case (ii) and loses digits
   // near it and wherever the roots of E cluster. Both roots are polished instead, and the
   // residual test keeps the solutions.
-  void add_case_i(double y2, const Elimination& e) { add_shared_ratio(y2, e); }
+  void add_case_i(double z, const Elimination& e) { add_shared_ratio(z, e); }
 
   DistanceSolutions result() const {
     // The bound is 4 (Theorem 1). Distinct candidates beyond it cannot all be solutions, so the
@@ -107,40 +117,43 @@ DistanceSolutions solve_distances(const TripleData& q, double tolerance) {
   if (std::abs(q.c13) <= tolerance && std::abs(q.c23) <= tolerance) {
     // Cases (iii) and (iv): m3.u vanishes for every y2, so E = N^2.
     if (std::abs(cos_angle_at_M1(q)) <= tolerance) {
-      if (q.c12 != 0) collector.add_shared_ratio(1.0 / q.c12, e);  // (C4); Remark 2: c12 != 0
+      if (q.c12 != 0) collector.add_shared_ratio(q.q12 / (2 * q.c12), e);  // (C4) y2 = 1/c12; Remark 2: c12 != 0
     } else {
-      std::array<double, 2> y2{};
-      const int n = poly::quadratic_roots(e.A, q.c12 * (1 - 2 * e.A), e.A - 1, y2);  // (C3)
-      for (int i = 0; i < n; ++i) collector.add_shared_ratio(y2[i], e);
+      const auto n = e.N_coefficients();
+      std::array<double, 2> z{};
+      const int count = poly::quadratic_roots(n[2], n[1], n[0], z);  // (C3) N = 0
+      for (int i = 0; i < count; ++i) collector.add_shared_ratio(z[i], e);
     }
     return collector.result();
   }
 
   const poly::Quartic E = e.E();
   if (std::abs(q.c23) > tolerance) {
-    // Case (ii) when N vanishes where m3.u does: a double root of E, two solutions share y2.
-    const double y_shared = q.c13 / q.c23;
-    if (y_shared > 0 && std::abs(e.N(y_shared)) <= tolerance * e.u2(y_shared)) {
-      collector.add_shared_ratio(y_shared, e);
-      const std::array<double, 3> rest = poly::deflate_double_root(E, y_shared);
-      std::array<double, 2> y2{};
-      const int n = poly::quadratic_roots(rest[2], rest[1], rest[0], y2);
-      for (int i = 0; i < n; ++i) collector.add_case_i(y2[i], e);
+    // Case (ii) when N vanishes where m3.u does, at y2 = c13 / c23: a double root of E, two
+    // solutions share y2.
+    const double z_shared = -(q.q13 - q.q23) / (2 * q.c23);
+    if (z_shared > -1 && std::abs(e.N(z_shared)) <= tolerance * e.u2(z_shared)) {
+      collector.add_shared_ratio(z_shared, e);
+      const std::array<double, 3> rest = poly::deflate_double_root(E, z_shared);
+      std::array<double, 2> z{};
+      const int n = poly::quadratic_roots(rest[2], rest[1], rest[0], z);
+      for (int i = 0; i < n; ++i) collector.add_case_i(z[i], e);
       return collector.result();
     }
   }
 
-  std::array<double, 4> y2{};
-  const int n = poly::root_candidates(E, y2);
-  for (int i = 0; i < n; ++i) collector.add_case_i(y2[i], e);
+  std::array<double, 4> z{};
+  const int n = poly::root_candidates(E, z);
+  for (int i = 0; i < n; ++i) collector.add_case_i(z[i], e);
   return collector.result();
 }
 
 P3PCase solution_case(const TripleData& q, const Eigen::Vector3d& X, double tolerance) {
   if (std::abs(q.c13) <= tolerance && std::abs(q.c23) <= tolerance)
     return std::abs(cos_angle_at_M1(q)) <= tolerance ? P3PCase::iv : P3PCase::iii;
-  // cos of the angle between ray OM3 and M1M2: m3.(X2 m2 - X1 m1) / d12, unit rays.
-  const double cos_m3_m1m2 = (X[1] * q.c23 - X[0] * q.c13) / q.d12;
+  // cos of the angle between ray OM3 and M1M2: m3.(X2 m2 - X1 m1) / d12, unit rays, written
+  // (X2 - X1) c23 + X1 (c23 - c13) to keep its digits when the rays are close.
+  const double cos_m3_m1m2 = ((X[1] - X[0]) * q.c23 + X[0] * (q.q13 - q.q23) / 2) / q.d12;
   return std::abs(cos_m3_m1m2) <= tolerance ? P3PCase::ii : P3PCase::i;
 }
 

@@ -9,18 +9,26 @@
 namespace pnpkit::p3p {
 
 namespace {
+
+double f(double xi, double xj, double q, double d) { return (xi - xj) * (xi - xj) + q * xi * xj - d * d; }
+
 Eigen::Vector3d equations(const TripleData& q, const Eigen::Vector3d& X) {
-  return {X[0] * X[0] + X[1] * X[1] - 2 * q.c12 * X[0] * X[1] - q.d12 * q.d12,
-          X[0] * X[0] + X[2] * X[2] - 2 * q.c13 * X[0] * X[2] - q.d13 * q.d13,
-          X[1] * X[1] + X[2] * X[2] - 2 * q.c23 * X[1] * X[2] - q.d23 * q.d23};
+  return {f(X[0], X[1], q.q12, q.d12), f(X[0], X[2], q.q13, q.d13), f(X[1], X[2], q.q23, q.d23)};
 }
+
+Eigen::Matrix3d jacobian(const TripleData& q, const Eigen::Vector3d& X) {
+  // d f_ij / d X_i = 2 (X_i - X_j) + q_ij X_j.
+  const auto dfi = [](double xi, double xj, double qij) { return 2 * (xi - xj) + qij * xj; };
+  Eigen::Matrix3d J;
+  J << dfi(X[0], X[1], q.q12), dfi(X[1], X[0], q.q12), 0,
+       dfi(X[0], X[2], q.q13), 0, dfi(X[2], X[0], q.q13),
+       0, dfi(X[1], X[2], q.q23), dfi(X[2], X[1], q.q23);
+  return J;
+}
+
 // The Newton step J^-1 f at X; false where J is singular (on the danger cylinder).
 bool newton_step(const TripleData& q, const Eigen::Vector3d& X, Eigen::Vector3d& step) {
-  Eigen::Matrix3d J;
-  J << 2 * (X[0] - q.c12 * X[1]), 2 * (X[1] - q.c12 * X[0]), 0,
-       2 * (X[0] - q.c13 * X[2]), 0, 2 * (X[2] - q.c13 * X[0]),
-       0, 2 * (X[1] - q.c23 * X[2]), 2 * (X[2] - q.c23 * X[1]);
-  const Eigen::PartialPivLU<Eigen::Matrix3d> lu(J);
+  const Eigen::PartialPivLU<Eigen::Matrix3d> lu(jacobian(q, X));
   if (!(std::abs(lu.determinant()) > 0)) return false;
   step = lu.solve(equations(q, X));
   return step.allFinite();
@@ -28,10 +36,19 @@ bool newton_step(const TripleData& q, const Eigen::Vector3d& X, Eigen::Vector3d&
 
 }  // namespace
 
+TripleData triple_from_bearings(const std::array<Eigen::Vector3d, 3>& b, double d12, double d13, double d23) {
+  return {b[0].dot(b[1]), b[0].dot(b[2]), b[1].dot(b[2]),
+          (b[0] - b[1]).squaredNorm(), (b[0] - b[2]).squaredNorm(), (b[1] - b[2]).squaredNorm(),
+          d12, d13, d23};
+}
+
+TripleData triple_from_cosines(double c12, double c13, double c23, double d12, double d13, double d23) {
+  return {c12, c13, c23, 2 * (1 - c12), 2 * (1 - c13), 2 * (1 - c23), d12, d13, d23};
+}
+
 double relative_residual(const TripleData& q, const Eigen::Vector3d& X) {
-  const Eigen::Vector3d f = equations(q, X);
-  return std::max({std::abs(f[0]) / (q.d12 * q.d12), std::abs(f[1]) / (q.d13 * q.d13),
-                   std::abs(f[2]) / (q.d23 * q.d23)});
+  const Eigen::Vector3d r = equations(q, X);
+  return std::max({std::abs(r[0]) / (q.d12 * q.d12), std::abs(r[1]) / (q.d13 * q.d13), std::abs(r[2]) / (q.d23 * q.d23)});
 }
 
 Polished polish_distances(const TripleData& q, Eigen::Vector3d X, int max_iterations) {
@@ -48,9 +65,17 @@ Polished polish_distances(const TripleData& q, Eigen::Vector3d X, int max_iterat
     const double r = relative_residual(q, X);
     if (r <= best.residual) best = {X, r, kUnknown};
   }
-  // Where no step could be taken (J singular: a double solution), the error of a double root
-  // is of the order of the square root of the residual.
-  if (best.error_estimate == kUnknown) best.error_estimate = std::sqrt(best.residual) * best.X.cwiseAbs().maxCoeff();
+  // The equations cannot be evaluated closer to zero than rounding, a few eps d_max^2, so X is
+  // known no better than |J^-1| times that: eps-level where J is well conditioned, O(sqrt eps)
+  // near a double solution (the danger cylinder, or collinear points), where J is near singular.
+  const double d_max = std::max({q.d12, q.d13, q.d23});
+  const double floor = 8 * kEps * d_max * d_max;
+  const Eigen::PartialPivLU<Eigen::Matrix3d> lu(jacobian(q, best.X));
+  const double rounding_error = std::abs(lu.determinant()) > 0
+                                    ? lu.inverse().cwiseAbs().rowwise().sum().maxCoeff() * floor
+                                    : std::sqrt(floor);
+  if (!(best.error_estimate < kUnknown)) best.error_estimate = 0;
+  best.error_estimate = std::max(best.error_estimate, std::isfinite(rounding_error) ? rounding_error : std::sqrt(floor));
   return best;
 }
 

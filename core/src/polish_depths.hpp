@@ -1,22 +1,33 @@
-// Polishing a P3P solution on the original equations.
+// The data of one P3P triple, and polishing a solution on the original equations.
 //
 // Equation (2.1), X_i^2 + X_j^2 - 2 X_i X_j cos(theta_ij) = d_ij^2 for the pairs 12, 13, 23, is
-// (3.4) written in distances along unit rays (Result 1: X_i = x_i |m_i|). Newton's method on
-// this square 3x3 system converges quadratically to a simple solution from a start in its basin,
-// which is what makes the elimination's ill-conditioned steps (near double roots of the quartic)
-// harmless: they only have to land in the basin.
+// (3.4) written in distances along unit rays (Result 1: X_i = x_i |m_i|). It is evaluated as
+//     f_ij = (X_i - X_j)^2 + q_ij X_i X_j - d_ij^2,   q_ij = |b_i - b_j|^2 = 2 (1 - cos theta_ij)
+// with q_ij taken from the unit bearings b_i themselves: for a small, distant triangle the terms of
+// the first form are ~X^2 and cancel down to ~d^2, so it would lose the digits X^2 / d^2.
+// Newton's method on this square 3x3 system converges quadratically to a simple solution from a
+// start in its basin, which is what makes the elimination's ill-conditioned steps harmless: they
+// only have to land in the basin.
 #ifndef PNPKIT_POLISH_DEPTHS_HPP
 #define PNPKIT_POLISH_DEPTHS_HPP
 
 #include <Eigen/Core>
 
+#include <array>
+
 namespace pnpkit::p3p {
 
-// The data of (2.1) for one triple: cosines c12, c13, c23 and distances d12, d13, d23.
 struct TripleData {
-  double c12, c13, c23;
-  double d12, d13, d23;
+  double c12, c13, c23;  // cos theta_ij
+  double q12, q13, q23;  // |b_i - b_j|^2 = 2 (1 - cos theta_ij), computed without cancellation
+  double d12, d13, d23;  // |M_i - M_j|
 };
+
+// From unit bearings: the q_ij are computed from b_i - b_j directly.
+TripleData triple_from_bearings(const std::array<Eigen::Vector3d, 3>& unit_bearings, double d12, double d13,
+                                double d23);
+// From cosines alone (the distance-based definition posed directly).
+TripleData triple_from_cosines(double c12, double c13, double c23, double d12, double d13, double d23);
 
 // Largest relative violation of (2.1): max |f_ij| / d_ij^2.
 double relative_residual(const TripleData& data, const Eigen::Vector3d& X);
@@ -24,7 +35,8 @@ double relative_residual(const TripleData& data, const Eigen::Vector3d& X);
 struct Polished {
   Eigen::Vector3d X;      // the iterate with the smallest residual
   double residual;        // its relative_residual
-  double error_estimate;  // the size of the Newton step taken from it: a forward-error estimate
+  double error_estimate;  // forward-error estimate: the last Newton step, or the rounding floor
+                          // amplified by |J^-1|, whichever is larger
 };
 
 // Newton steps from X until the step is at rounding level (at most max_iterations). Starts far

@@ -60,8 +60,12 @@ Outcome<Result> solve(const Normalized& p, const Options& options) {
   if (Error e = coincidence_error(p, options.tolerance); e.status != Status::ok)
     return O::failure(e.status, e.message);
 
-  const p3p::TripleData q{p.cosines(0, 1), p.cosines(0, 2), p.cosines(1, 2),
-                          p.distances(0, 1), p.distances(0, 2), p.distances(1, 2)};
+  const p3p::TripleData q =
+      p.bearings.empty()
+          ? p3p::triple_from_cosines(p.cosines(0, 1), p.cosines(0, 2), p.cosines(1, 2), p.distances(0, 1),
+                                     p.distances(0, 2), p.distances(1, 2))
+          : p3p::triple_from_bearings({p.bearings[0], p.bearings[1], p.bearings[2]}, p.distances(0, 1),
+                                      p.distances(0, 2), p.distances(1, 2));
   const p3p::DistanceSolutions distances = p3p::solve_distances(q, options.tolerance);
   // A deterministic order: by X1, then X2, then X3.
   std::vector<Eigen::Vector3d> found(distances.X.begin(), distances.X.begin() + distances.count);

@@ -158,9 +158,8 @@ Outcome<Theorem3Construction> construct_theorem3(const std::array<Vec3, 3>& M, d
   c.geometric_count = static_cast<int>(solutions.size());
 
   if (c.case_number == 2) {
-    const Mat3 b = (Mat3() << rays[0].normalized(), rays[1].normalized(), rays[2].normalized()).finished();
-    const p3p::TripleData q{b.col(0).dot(b.col(1)), b.col(0).dot(b.col(2)), b.col(1).dot(b.col(2)),
-                            (M[0] - M[1]).norm(), (M[0] - M[2]).norm(), (M[1] - M[2]).norm()};
+    const p3p::TripleData q = p3p::triple_from_bearings({rays[0].normalized(), rays[1].normalized(), rays[2].normalized()},
+                                                        (M[0] - M[1]).norm(), (M[0] - M[2]).norm(), (M[1] - M[2]).norm());
     for (const Eigen::Vector3d& X : search_solutions(q)) {
       bool known = false;
       for (const auto& Y : solutions) known = known || same(X, Y);
