@@ -271,10 +271,9 @@ TEST_CASE("degenerate: collinear control points", "[core]") {
   }
 }
 
-// Theorem 6 says the distance solution is unique for collinear points. The solver reports the
-// one solution up to three times, copies ~1e-8 apart (a multiple root: each copy satisfies (2.1)
-// to 1e-16). Allowed to fail until the solver merges them; see the report.
-TEST_CASE("degenerate: collinear control points have one distance solution", "[core][!mayfail]") {
+// Theorem 6: the distances are unique. The solution is a multiple root of (2.1), so Newton stalls
+// O(sqrt eps) from it; the copies must still be merged into one.
+TEST_CASE("degenerate: collinear control points have one distance solution", "[core]") {
   Rng rng("degenerate: collinear control points");  // the same configurations as above
   int repeated = 0;
   for (int k = 0; k < 100; ++k) {

@@ -8,10 +8,22 @@ namespace pnpkit::p3p {
 
 namespace {
 
-// The polynomials of (5.5), for unit rays, in the shifted unknowns z = y2 - 1 and w = y3 - 1.
-// The shift keeps the digits of a small, distant triangle, where every depth ratio is near 1 and
-// the coefficients in y2 would come from cosines near 1; in z they come from q_ij = |b_i - b_j|^2:
-//   |u|^2 = q12 + q12 z + z^2,   m1.u = -q12/2 + c12 z,   m3.u = (q13 - q23)/2 + c23 z.
+// Products of polynomials in ascending coefficients.
+template <size_t P, size_t Q>
+std::array<double, P + Q - 1> multiply(const std::array<double, P>& p, const std::array<double, Q>& q) {
+  std::array<double, P + Q - 1> out{};
+  for (size_t i = 0; i < P; ++i)
+    for (size_t j = 0; j < Q; ++j) out[i + j] += p[i] * q[j];
+  return out;
+}
+
+// The polynomials of (5.5), for unit rays, in the shifted unknowns z = y2 - 1 and w = y3 - 1, and
+// with cos theta_ij = 1 - q_ij / 2. For a small, distant triangle every depth ratio is near 1 and
+// every cosine near 1, and the coefficients in y2 would be differences of numbers near 1. Here
+// they are built from q_ij = |b_i - b_j|^2 alone, with the O(1) parts cancelled by hand:
+//   |u|^2 = q12 + q12 z + z^2,   m1.u = -q12/2 + c12 z,   m3.u = (q13 - q23)/2 + c23 z,
+// and, with D = N - m3.u, the quartic E = N^2 - 2 c13 N (m3.u) + (1 - k|u|^2)(m3.u)^2 becomes
+//   E = D^2 + q13 N (m3.u) - k |u|^2 (m3.u)^2.
 struct Elimination {
   const TripleData& q;
   double A, k;
@@ -21,27 +33,27 @@ struct Elimination {
         A((data.d12 * data.d12 + data.d13 * data.d13 - data.d23 * data.d23) / (2 * data.d12 * data.d12)),
         k((data.d13 * data.d13) / (data.d12 * data.d12)) {}
 
-  double u2(double z) const { return q.q12 + (q.q12 + z) * z; }  // |u|^2
-  // N = A|u|^2 + m1.u, as ascending coefficients in z.
+  std::array<double, 3> U() const { return {q.q12, q.q12, 1.0}; }  // |u|^2
+  // N = A|u|^2 + m1.u
   std::array<double, 3> N_coefficients() const { return {A * q.q12 - q.q12 / 2, A * q.q12 + q.c12, A}; }
+  std::array<double, 2> S() const { return {(q.q13 - q.q23) / 2, q.c23}; }  // m3.u
+
+  double u2(double z) const { return q.q12 + (q.q12 + z) * z; }
   double N(double z) const {
     const auto n = N_coefficients();
     return (n[2] * z + n[1]) * z + n[0];
   }
 
-  // E = N^2 - 2 N (m3.u) c13 + (1 - k|u|^2)(m3.u)^2, expanded in ascending powers of z.
   poly::Quartic E() const {
-    const auto [n0, n1, n2] = N_coefficients();
-    const double s0 = (q.q13 - q.q23) / 2, s1 = q.c23;                   // m3.u
-    const double v0 = 1 - k * q.q12, v1 = -k * q.q12, v2 = -k;          // 1 - k|u|^2
-    const double ss0 = s0 * s0, ss1 = 2 * s0 * s1, ss2 = s1 * s1;        // (m3.u)^2
-    const double ns0 = n0 * s0, ns1 = n0 * s1 + n1 * s0, ns2 = n1 * s1 + n2 * s0, ns3 = n2 * s1;
-    const double c = -2 * q.c13;
-    return {n0 * n0 + c * ns0 + v0 * ss0,
-            2 * n0 * n1 + c * ns1 + v0 * ss1 + v1 * ss0,
-            n1 * n1 + 2 * n0 * n2 + c * ns2 + v0 * ss2 + v1 * ss1 + v2 * ss0,
-            2 * n1 * n2 + c * ns3 + v1 * ss2 + v2 * ss1,
-            n2 * n2 + v2 * ss2};
+    // D = N - m3.u, whose constant and linear terms are small: c12 - c23 = (q23 - q12) / 2.
+    const std::array<double, 3> D{A * q.q12 - q.q12 / 2 - (q.q13 - q.q23) / 2, A * q.q12 + (q.q23 - q.q12) / 2, A};
+    const std::array<double, 3> S2 = multiply(S(), S());
+    const poly::Quartic DD = multiply(D, D);
+    const poly::Quartic NS = multiply(N_coefficients(), std::array<double, 3>{S()[0], S()[1], 0.0});
+    const poly::Quartic US2 = multiply(U(), S2);
+    poly::Quartic E{};
+    for (int i = 0; i < 5; ++i) E[i] = DD[i] + q.q13 * NS[i] - k * US2[i];
+    return E;
   }
 };
 

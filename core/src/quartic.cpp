@@ -15,6 +15,38 @@ constexpr double kEps = std::numeric_limits<double>::epsilon();
 // coefficient errors eps is O(sqrt(eps)) (Wilkinson).
 const double kNearRealImag = 1e3 * std::sqrt(kEps);
 
+// Parlett-Reinsch balancing: a diagonal similarity, by powers of 2 (so exact), that makes each
+// row and column of the same size. EigenSolver does not balance, and an unbalanced companion
+// matrix loses its small roots: those of a distant triangle (1e-5, next to a nearly nilpotent
+// matrix whose eigenvalues move by O(eps^(1/4))) or those beside a huge root (a vanishing
+// leading coefficient).
+template <class M>
+void balance(M& m) {
+  const int n = static_cast<int>(m.rows());
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (int i = 0; i < n; ++i) {
+      double row = 0, col = 0;
+      for (int j = 0; j < n; ++j)
+        if (j != i) {
+          row += std::abs(m(i, j));
+          col += std::abs(m(j, i));
+        }
+      if (row == 0 || col == 0) continue;
+      // The scale f = 2^k that brings col f and row / f closest (compared through c = col f^2).
+      double f = 1, c = col;
+      const double sum = col + row;
+      while (c < row / 2) { f *= 2; c *= 4; }
+      while (c > row * 2) { f /= 2; c /= 4; }
+      if ((c + row) / f < 0.95 * sum) {
+        changed = true;
+        m.row(i) /= f;
+        m.col(i) *= f;
+      }
+    }
+  }
+}
+
 double derivative(const Quartic& c, double y) {
   return ((4 * c[4] * y + 3 * c[3]) * y + 2 * c[2]) * y + c[1];
 }
@@ -54,11 +86,13 @@ int root_candidates(const Quartic& c, std::array<double, 4>& roots) {
   while (degree > 0 && std::abs(c[degree]) <= kEps * scale) --degree;
   if (degree == 0) return 0;
 
-  // Companion matrix of the monic polynomial, in fixed-size storage.
+  // Companion matrix of the monic polynomial, in fixed-size storage, balanced before the
+  // eigenvalues are taken.
   using Companion = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4>;
   Companion m = Companion::Zero(degree, degree);
   for (int i = 1; i < degree; ++i) m(i, i - 1) = 1.0;
   for (int i = 0; i < degree; ++i) m(i, degree - 1) = -c[i] / c[degree];
+  balance(m);
   Eigen::EigenSolver<Companion> solver(m, /*computeEigenvectors=*/false);
   if (solver.info() != Eigen::Success) return 0;
 

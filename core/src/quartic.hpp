@@ -1,11 +1,10 @@
 // Roots of the univariate polynomials that the depth-ratio elimination produces.
 //
-// Roots are the eigenvalues of the companion matrix (a backward-stable method, with fixed-size
-// Eigen storage and no heap allocation). In floating point a root of multiplicity m moves by
-// O(eps^(1/m)): a double root may come out as a complex pair, and the quadruple-like clusters
-// of a small, distant triangle (every depth ratio near 1) as pairs with imaginary parts near
-// 1e-4. So root_candidates returns the real part of every root, each polished by Newton's
-// method on the polynomial, and the callers verify each candidate on the original equations.
+// Roots are the eigenvalues of the balanced companion matrix (a backward-stable method, with
+// fixed-size Eigen storage and no heap allocation). In floating point a root of multiplicity m
+// moves by O(eps^(1/m)), so a double root may come out as a complex pair. root_candidates
+// therefore returns the real part of every root, each polished by Newton's method on the
+// polynomial, and the callers verify each candidate on the original equations.
 #ifndef PNPKIT_QUARTIC_HPP
 #define PNPKIT_QUARTIC_HPP
 
