@@ -6,6 +6,12 @@ set(PNPKIT_SOURCES
   src/quartic.cpp
   src/polish_depths.cpp
   src/p3p_depth_ratio.cpp
+  src/depth_ratio_system.cpp
+  src/coplanar.cpp
+  src/collinear_family.cpp
+  src/dlt.cpp
+  src/refine_pose.cpp
+  src/mirror_pair.cpp
   src/conversions.cpp
   src/solve.cpp
   src/theorem3.cpp

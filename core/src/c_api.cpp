@@ -199,6 +199,7 @@ pnp_point_configuration_t from_points(pnpkit::PointConfiguration c) {
     case pnpkit::PointConfiguration::general: return PNP_POINTS_GENERAL;
     case pnpkit::PointConfiguration::collinear: return PNP_POINTS_COLLINEAR;
     case pnpkit::PointConfiguration::coincident: return PNP_POINTS_COINCIDENT;
+    case pnpkit::PointConfiguration::coplanar: return PNP_POINTS_COPLANAR;
   }
   return PNP_POINTS_GENERAL;
 }

@@ -83,6 +83,8 @@ Outcome<Normalized> normalize(const Problem& problem, const Options& options) {
   Normalized out;
   out.n = static_cast<int>(n);
   out.has_points = true;
+  out.image_kind = problem.image_kind;
+  out.intrinsics = problem.intrinsics;
   out.object_points = problem.object_points;
   out.rays.resize(n);
   if (problem.image_kind == ImageKind::pixels) {

@@ -41,6 +41,7 @@ const char* point_configuration_name(PointConfiguration c) {
     case PointConfiguration::general: return "general";
     case PointConfiguration::collinear: return "collinear";
     case PointConfiguration::coincident: return "coincident";
+    case PointConfiguration::coplanar: return "coplanar";
   }
   return "";
 }

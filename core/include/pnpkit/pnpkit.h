@@ -101,7 +101,8 @@ PNP_API void pnp_options_default(pnp_options_t* options);
 
 /* ---- The result ---- */
 typedef enum pnp_point_configuration_t {
-  PNP_POINTS_GENERAL = 0, PNP_POINTS_COLLINEAR = 1, PNP_POINTS_COINCIDENT = 2
+  PNP_POINTS_GENERAL = 0, PNP_POINTS_COLLINEAR = 1, PNP_POINTS_COINCIDENT = 2,
+  PNP_POINTS_COPLANAR = 3  /* n >= 4 in one plane, no three collinear */
 } pnp_point_configuration_t;
 
 typedef enum pnp_ray_configuration_t {

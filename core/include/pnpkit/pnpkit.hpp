@@ -114,11 +114,19 @@ struct Options {
 struct Normalized {
   int n = 0;
   bool has_points = false;          // false for a DistanceProblem
+  ImageKind image_kind = ImageKind::normalized;  // how the rays were given
+  Intrinsics intrinsics;            // pixels only
   std::vector<Vec3> object_points;  // M_i (empty without points)
   std::vector<Vec3> rays;           // m_i as the user gave them (last coordinate 1 for images)
   std::vector<Vec3> bearings;       // m_i / |m_i| (empty for a DistanceProblem)
   Eigen::MatrixXd distances;        // d_ij
   Eigen::MatrixXd cosines;          // cos theta_ij
+};
+
+// A pose: X_cam = R M + t.
+struct Pose {
+  Mat3 R = Mat3::Identity();
+  Vec3 t = Vec3::Zero();
 };
 
 // Validates the input and builds the rays and distances. Errors say which entry is wrong.
@@ -127,7 +135,8 @@ Outcome<Normalized> normalize(const DistanceProblem& problem, const Options& opt
 
 // ---------------------------------------------------------------------------------------------
 // Classification.
-enum class PointConfiguration { general, collinear, coincident };
+// coplanar: n >= 4 points in one plane, no three collinear (Theorem 5); n = 3 is never coplanar.
+enum class PointConfiguration { general, collinear, coincident, coplanar };
 enum class RayConfiguration { general, coplanar, coincident };
 // The P3P case of Section 5.1, in the user's labelling M1 M2 M3.
 enum class P3PCase { i = 1, ii = 2, iii = 3, iv = 4 };
@@ -141,9 +150,16 @@ const char* case_meaning(P3PCase c);
 struct Configuration {
   int n = 0;
   PointConfiguration points = PointConfiguration::general;
-  RayConfiguration rays = RayConfiguration::general;
+  RayConfiguration rays = RayConfiguration::general;  // for n >= 4: of the triple that routed the solve
   // Preconditions of the paper that fail here, in words a user understands.
   std::vector<std::string> notes;
+  // Near-degenerate input (almost collinear, almost coplanar, near the danger cylinder): the
+  // answer is less precise than usual, or the classification is close to another class.
+  bool ill_conditioned = false;
+  // The largest condition number met on the route (1 is perfect); 0 where none was computed.
+  double condition_number = 0;
+  // n >= 4: the three points whose P3P solutions are the candidates (0-based).
+  std::array<int, 3> triple{0, 1, 2};
 };
 
 Configuration classify(const Normalized& problem, const Options& options = {});
@@ -178,14 +194,53 @@ struct SolutionSet {
   int count() const { return static_cast<int>(solutions.size()); }
 };
 
+// Result 3 (Section 4): a rotation solution and its reflection across M1M2M3 that both fit every
+// point. The paper proves O, O' and M_4..M_n are then collinear and the images m_4..m_n coincide,
+// and for n >= 5 the pair is the only solution.
+struct MirrorPair {
+  std::array<int, 2> orthogonal{-1, -1};  // indices in Result::orthogonal (det +1 first)
+  int rotation = -1;                      // index of the det +1 one in Result::rotation
+  double line_distance = 0;               // largest distance of M_4..M_n from the line OO', over |OO'|
+  double image_spread = 0;                // largest angle (rad) between the rays m_4..m_n
+  bool only_solutions = false;            // true when the pair is the whole orthogonal set
+};
+
+// Theorem 6: for collinear points the optical centres fill a circle around the line, in the
+// plane through circle_center orthogonal to line_direction; the distances X_i are unique.
+struct Family {
+  Vec3 line_point = Vec3::Zero();      // a point of the line of control points
+  Vec3 line_direction = Vec3::UnitX(); // unit
+  Vec3 circle_center = Vec3::Zero();
+  double circle_radius = 0;
+  std::vector<double> distances;       // X_i, the same for every member
+};
+
+// A local minimum of the reprojection error (n >= 4), from refining every candidate.
+struct LeastSquaresSolution {
+  Mat3 R = Mat3::Identity();
+  Vec3 t = Vec3::Zero();
+  Vec3 center = Vec3::Zero();
+  double residual = 0;             // largest ray angle (rad), as for exact solutions
+  double cost = 0;                 // the minimized sum of squared reprojection errors
+  std::optional<double> rms_px;    // root mean square reprojection error, with intrinsics
+};
+
 struct Result {
   Configuration configuration;
   SolutionSet<DistanceSolution> distance;
   SolutionSet<PoseSolution> rotation;
   SolutionSet<PoseSolution> orthogonal;
+  std::optional<MirrorPair> mirror_pair;                 // n >= 4
+  std::optional<Family> family;                          // collinear points
+  bool has_least_squares = false;                        // n >= 4 with points
+  std::vector<LeastSquaresSolution> least_squares;       // best first
 };
 
-// Every solution under each requested definition. n must be 3 (P3P, Section 5.1).
+// A member of a Family: the pose whose optical centre is at angle (radians) on the circle, from a
+// reference direction orthogonal to the line. Every angle gives an exact solution of (3.2).
+Pose family_pose(const Normalized& problem, const Family& family, double angle);
+
+// Every solution under each requested definition, for n >= 3 (Sections 3 to 6).
 Outcome<Result> solve(const Problem& problem, const Options& options = {});
 Outcome<Result> solve(const DistanceProblem& problem, const Options& options = {});
 // The same, from an already normalized problem.
@@ -201,15 +256,28 @@ std::vector<double> depths_from_pose(const std::vector<Vec3>& object_points, con
                                      const Mat3& R, const Vec3& t);
 // (R, t) with det R = +1 from depths of the first three points, by (3.5) mapped to the object
 // frame. Fails when M1 M2 M3 are collinear or a depth is zero.
-struct Pose {
-  Mat3 R = Mat3::Identity();
-  Vec3 t = Vec3::Zero();
-};
 Outcome<Pose> pose_from_depths(const std::vector<Vec3>& object_points, const std::vector<Vec3>& rays,
                                const std::vector<double>& depths);
 // The Def 3 twin of a pose: its reflection across the plane M1M2M3 (Theorem 1, Remark 1).
 // R' = R H, t' = t + 2 (n.M1) R n, with H = I - 2 n n^T.
 Pose mirror_pose(const std::array<Vec3, 3>& triangle, const Pose& pose);
+// The depth-ratio system (CN1) of Section 5.2, the paper's second route for n >= 4: with M1, M2
+// fixed, each i = 3..n gives one quartic in y2 (from (C1) substituted into |y_i m_i - m1|^2 =
+// (d1i^2 / d12^2)|u|^2), and each pair 3 <= i < j <= n one more (from the cross term of (5.4)):
+// (n-1)(n-2)/2 quartics in all. Their common roots are the solutions' y2 (Quan-Lan's linear
+// method: the null space of the coefficient matrix).
+struct DepthRatioQuartics {
+  // One row per quartic, ascending coefficients in y2 for the user's rays m_i.
+  std::vector<std::array<double, 5>> coefficients;
+  // Which equation each row is: (i, i) for |y_i m_i - m1|^2, (i, j) for the cross term (0-based).
+  std::vector<std::pair<int, int>> equations;
+};
+Outcome<DepthRatioQuartics> depth_ratio_quartics(const Normalized& problem);
+// The common real roots y2 of the quartics, from the null space of their coefficient matrix
+// (its Vandermonde structure gives the roots as the eigenvalues of a shift). Empty when the
+// matrix has full rank (no common root within rounding).
+std::vector<double> common_depth_ratios(const DepthRatioQuartics& quartics);
+
 // Largest angle (radians) between m_i and R M_i + t.
 double ray_angle_residual(const std::vector<Vec3>& object_points, const std::vector<Vec3>& rays,
                           const Mat3& R, const Vec3& t);
@@ -237,6 +305,13 @@ struct Theorem3Construction {
 // Fails (invalid_input) for collinear points, h = 0, or |h| too small for four positive
 // solutions; the message gives the smallest |h| that works where it is known in closed form.
 Outcome<Theorem3Construction> construct_theorem3(const std::array<Vec3, 3>& triangle, double height);
+
+// Result 3's configuration: adds control points M_4, M_5, ... on the line through the optical
+// centre O of rotation solution `solution` of a P3P problem and its mirror O', at the parameters
+// lambdas (M = O + lambda (O' - O); 0 and 1 are the centres themselves and are refused). The
+// problem keeps its image kind; the new images are those the true camera (solution `solution`)
+// sees. Both O and O' then fit every point.
+Outcome<Problem> construct_mirror_pair(const Problem& p3p, int solution, const std::vector<double>& lambdas);
 
 }  // namespace pnpkit
 
