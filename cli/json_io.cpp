@@ -176,11 +176,49 @@ OrderedJson pose_solution(const PoseSolution& s, bool orthogonal) {
   return o;
 }
 
+// An index, or null where there is none (negative).
+OrderedJson index_json(int index) { return index < 0 ? OrderedJson(nullptr) : OrderedJson(index); }
+
+// Theorem 6's circle of optical centres.
+OrderedJson family_json(const Family& f) {
+  OrderedJson o = OrderedJson::object();
+  o["line_point"] = vec(f.line_point);
+  o["line_direction"] = vec(f.line_direction);
+  o["circle_center"] = vec(f.circle_center);
+  o["circle_radius"] = f.circle_radius;
+  return o;
+}
+
+// Result 3's pair of mirrored solutions.
+OrderedJson mirror_pair_json(const MirrorPair& m) {
+  OrderedJson o = OrderedJson::object();
+  o["orthogonal"] = OrderedJson::array({index_json(m.orthogonal[0]), index_json(m.orthogonal[1])});
+  o["rotation"] = index_json(m.rotation);
+  o["line_distance"] = m.line_distance;
+  o["image_spread"] = m.image_spread;
+  o["only_solutions"] = m.only_solutions;
+  return o;
+}
+
+// A local minimum of the reprojection error; rms_px only where there are intrinsics.
+OrderedJson least_squares_solution(const LeastSquaresSolution& s) {
+  OrderedJson o = OrderedJson::object();
+  o["R"] = rows(s.R);
+  o["t"] = vec(s.t);
+  o["center"] = vec(s.center);
+  o["residual"] = s.residual;
+  o["cost"] = s.cost;
+  if (s.rms_px) o["rms_px"] = *s.rms_px;
+  return o;
+}
+
+// count, upper_bound, the family where the set is infinite (nullptr: none), solutions.
 template <class S, class F>
-OrderedJson solution_set(const SolutionSet<S>& set, F&& one) {
+OrderedJson solution_set(const SolutionSet<S>& set, F&& one, const Family* family = nullptr) {
   OrderedJson o = OrderedJson::object();
   o["count"] = set.count();
   o["upper_bound"] = set.upper_bound ? OrderedJson(*set.upper_bound) : OrderedJson(nullptr);
+  if (family != nullptr) o["family"] = family_json(*family);
   OrderedJson solutions = OrderedJson::array();
   for (const S& s : set.solutions) solutions.push_back(one(s));
   o["solutions"] = std::move(solutions);
@@ -403,15 +441,29 @@ OrderedJson result_to_json(const std::optional<std::string>& id, const Result& r
   OrderedJson notes = OrderedJson::array();
   for (const std::string& note : c.notes) notes.push_back(note);
   configuration["notes"] = std::move(notes);
+  configuration["ill_conditioned"] = c.ill_conditioned;
+  configuration["condition_number"] = c.condition_number;
+  if (c.n >= 4) configuration["triple"] = OrderedJson::array({c.triple[0], c.triple[1], c.triple[2]});
   out["configuration"] = std::move(configuration);
 
   const bool has_points = normalized == nullptr || normalized->has_points;
+  const Family* family = result.family ? &*result.family : nullptr;
   if (result.distance.requested) out["distance"] = solution_set(result.distance, distance_solution);
   if (result.rotation.requested && has_points) {
-    out["rotation"] = solution_set(result.rotation, [](const PoseSolution& s) { return pose_solution(s, false); });
+    out["rotation"] =
+        solution_set(result.rotation, [](const PoseSolution& s) { return pose_solution(s, false); }, family);
   }
   if (result.orthogonal.requested && has_points) {
-    out["orthogonal"] = solution_set(result.orthogonal, [](const PoseSolution& s) { return pose_solution(s, true); });
+    out["orthogonal"] =
+        solution_set(result.orthogonal, [](const PoseSolution& s) { return pose_solution(s, true); }, family);
+  }
+  if (result.mirror_pair) out["mirror_pair"] = mirror_pair_json(*result.mirror_pair);
+  if (result.has_least_squares) {
+    OrderedJson solutions = OrderedJson::array();
+    for (const LeastSquaresSolution& s : result.least_squares) solutions.push_back(least_squares_solution(s));
+    OrderedJson least_squares = OrderedJson::object();
+    least_squares["solutions"] = std::move(solutions);
+    out["least_squares"] = std::move(least_squares);
   }
   return out;
 }

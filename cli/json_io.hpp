@@ -41,9 +41,12 @@ std::optional<std::string> read_id(const Json& problem);
 // invalid_tolerance for a tolerance that is not a positive finite number.
 Outcome<ParsedProblem> problem_from_json(const Json& problem);
 
-// The result object of json-format.md: id, configuration, then one set per requested definition.
-// With `normalized` given, rotation and orthogonal sets are left out for a problem without
-// object points (a distance problem).
+// The result object of json-format.md: id, configuration (with ill_conditioned, condition_number
+// and, for n >= 4, the routing triple), then one set per requested definition; a "family" inside
+// rotation and orthogonal for collinear points (their upper_bound is then null); "mirror_pair"
+// (Result 3) and "least_squares" (n >= 4, with cost, and rms_px where there are intrinsics) where
+// the result has them. With `normalized` given, rotation and orthogonal sets are left out for a
+// problem without object points (a distance problem).
 OrderedJson result_to_json(const std::optional<std::string>& id, const Result& result,
                            const Normalized* normalized = nullptr);
 

@@ -13,7 +13,9 @@ set(PNPKIT_SOURCES
   src/refine_pose.cpp
   src/mirror_pair.cpp
   src/conversions.cpp
+  src/assemble.cpp
   src/solve.cpp
+  src/solve_pnp.cpp
   src/theorem3.cpp
   src/c_api.cpp
 )

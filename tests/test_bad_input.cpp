@@ -73,7 +73,7 @@ TEST_CASE("bad input: the base problems are valid", "[core]") {
   CHECK(solve(distance_problem_of(s)).ok());
 }
 
-TEST_CASE("bad input: n other than 3", "[core]") {
+TEST_CASE("bad input: n below 3, and distance problems beyond 3", "[core]") {
   const P3PSample s = base_sample();
   for (int n : {0, 1, 2, 4, 5}) {
     Problem p;
@@ -90,8 +90,14 @@ TEST_CASE("bad input: n other than 3", "[core]") {
         }
     }
     INFO("n = " << n);
-    expect_error(p, Status::invalid_count);
-    expect_error(dp, Status::invalid_count);
+    if (n < 3) {
+      expect_error(p, Status::invalid_count);
+      expect_error(dp, Status::invalid_count);
+    } else {
+      // n >= 4 is solved from object points; posed directly under Def 1 it is not supported yet.
+      CHECK(solve(p).error.status != Status::invalid_count);
+      expect_error(dp, Status::invalid_input, "not supported");
+    }
   }
 }
 

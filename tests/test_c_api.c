@@ -574,7 +574,7 @@ static void check_bad_input(const fixture* f) {
   CHECK_STATUS(pnp_solve(&p, NULL, NULL), PNP_ERR_NULL_POINTER);
   CHECK_STATUS(pnp_classify(&p, NULL, NULL), PNP_ERR_NULL_POINTER);
 
-  /* n = 4 where P3P needs 3. */
+  /* n = 2: every definition needs at least 3 points (n >= 4 goes through pnp_solve too). */
   memcpy(M4, f->M, sizeof f->M);
   memcpy(B4, f->bearings, sizeof f->bearings);
   M4[9] = 0.1;
@@ -587,7 +587,8 @@ static void check_bad_input(const fixture* f) {
   p.n = 4;
   p.object_points = M4;
   p.image_points = B4;
-  expect_error(&p, NULL, PNP_ERR_INVALID_COUNT, "n = 4", NULL, __LINE__);
+  p.n = 2;
+  expect_error(&p, NULL, PNP_ERR_INVALID_COUNT, "n = 2", NULL, __LINE__);
   p.n = 0;
   expect_error(&p, NULL, PNP_ERR_INVALID_COUNT, "n = 0", NULL, __LINE__);
   p.n = SIZE_MAX;
@@ -979,6 +980,523 @@ static void check_theorem3(void) {
   CHECK(c.solution_count == 4, "equilateral h = 1.5: %zu solutions", c.solution_count);
 }
 
+/* ---- n >= 4 ---- */
+#define BIG_N 10
+
+/* Buffers for problems of up to BIG_N points, all four sets. */
+typedef struct big_result {
+  pnp_result_t result;
+  pnp_solution_t dist[PNP_MAX_SOLUTIONS], rot[PNP_MAX_SOLUTIONS], orth[PNP_MAX_SOLUTIONS], ls[PNP_MAX_SOLUTIONS];
+  double dist_depths[PNP_MAX_SOLUTIONS * BIG_N], dist_distances[PNP_MAX_SOLUTIONS * BIG_N];
+  double rot_depths[PNP_MAX_SOLUTIONS * BIG_N], rot_distances[PNP_MAX_SOLUTIONS * BIG_N];
+  double orth_depths[PNP_MAX_SOLUTIONS * BIG_N], orth_distances[PNP_MAX_SOLUTIONS * BIG_N];
+  double ls_depths[PNP_MAX_SOLUTIONS * BIG_N], ls_distances[PNP_MAX_SOLUTIONS * BIG_N];
+} big_result;
+
+static void prepare_big(big_result* b) {
+  memset(b, 0, sizeof *b);
+  bind(&b->result.distance, b->dist, b->dist_depths, b->dist_distances);
+  bind(&b->result.rotation, b->rot, b->rot_depths, b->rot_distances);
+  bind(&b->result.orthogonal, b->orth, b->orth_depths, b->orth_distances);
+  bind(&b->result.least_squares, b->ls, b->ls_depths, b->ls_distances);
+}
+
+/* A problem of n points seen by the camera (R, t): normalized image points, or pixels through K. */
+typedef struct pnp_sample {
+  size_t n;
+  double M[3 * BIG_N];
+  double R[9], t[3];
+  double X[3 * BIG_N];      /* R M_i + t */
+  double image[2 * BIG_N];  /* normalized, or pixels */
+  double rays[3 * BIG_N];   /* m_i = (u, v, 1) */
+  pnp_intrinsics_t K;
+  pnp_image_kind_t kind;
+} pnp_sample;
+
+static void make_sample(pnp_sample* s, size_t n, const double* M, const double R[9], const double t[3],
+                        pnp_image_kind_t kind) {
+  size_t i;
+  memset(s, 0, sizeof *s);
+  s->n = n;
+  s->kind = kind;
+  memcpy(s->M, M, 3 * n * sizeof *M);
+  memcpy(s->R, R, sizeof s->R);
+  memcpy(s->t, t, sizeof s->t);
+  s->K.fx = 810;
+  s->K.fy = 790;
+  s->K.cx = 321;
+  s->K.cy = 239;
+  s->K.skew = 0.3;
+  transform(n, M, R, t, s->X);
+  for (i = 0; i < n; ++i) {
+    const double u = s->X[3 * i] / s->X[3 * i + 2], v = s->X[3 * i + 1] / s->X[3 * i + 2];
+    s->rays[3 * i] = u;
+    s->rays[3 * i + 1] = v;
+    s->rays[3 * i + 2] = 1;
+    if (kind == PNP_IMAGE_PIXELS) {
+      s->image[2 * i] = s->K.fx * u + s->K.skew * v + s->K.cx;
+      s->image[2 * i + 1] = s->K.fy * v + s->K.cy;
+    } else {
+      s->image[2 * i] = u;
+      s->image[2 * i + 1] = v;
+    }
+  }
+}
+
+static pnp_problem_t sample_problem(const pnp_sample* s) {
+  pnp_problem_t p;
+  memset(&p, 0, sizeof p);
+  p.n = s->n;
+  p.object_points = s->M;
+  p.image_kind = s->kind;
+  p.image_points = s->image;
+  if (s->kind == PNP_IMAGE_PIXELS) p.intrinsics = s->K;
+  return p;
+}
+
+static const double kIdentity[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+static const double kZero3[3] = {0, 0, 0};
+
+/* Ten points in general position in front of the identity camera, fixed "random" numbers. */
+static const double kTen[3 * BIG_N] = {-1.2, 0.7,  5.1, 0.9,  -0.4, 6.3, 0.3,  1.1,  4.4, -0.6, -1.3, 7.2,
+                                       1.5,  0.2,  5.8, -0.2, 0.4,  4.9, 0.7,  1.4,  6.9, -1.4, -0.3, 6.1,
+                                       1.1,  -1.2, 4.7, 0.05, -0.6, 5.5};
+
+/* x_i of a pose solution against the sample's depths (the z of R M_i + t), X_i against |R M_i + t|. */
+static void check_n_depths(const pnp_sample* s, const double* depths, const double* distances, double tol,
+                           const char* what) {
+  size_t i;
+  for (i = 0; i < s->n; ++i) {
+    CHECK(near(depths[i], s->X[3 * i + 2], tol * s->X[3 * i + 2]), "%s: x_%zu = %.17g, want %.17g", what, i + 1,
+          depths[i], s->X[3 * i + 2]);
+    CHECK(near(distances[i], norm3(s->X + 3 * i), tol * norm3(s->X + 3 * i)), "%s: X_%zu = %.17g, want %.17g", what,
+          i + 1, distances[i], norm3(s->X + 3 * i));
+  }
+}
+
+/* A noise-free 10-point problem: size query, then n-long depth arrays, least squares. */
+static void check_ten_points(pnp_image_kind_t kind, const char* label) {
+  static big_result b;
+  static pnp_result_t q;
+  static double rot_depths[PNP_MAX_SOLUTIONS * BIG_N + 1], ls_depths[PNP_MAX_SOLUTIONS * BIG_N + 1];
+  static pnp_solution_t rot_canary[PNP_MAX_SOLUTIONS], rot_pattern[PNP_MAX_SOLUTIONS];
+  pnp_sample s;
+  pnp_problem_t p;
+  pnp_status_t st;
+  size_t k, need_rot, need_ls;
+  const size_t n = BIG_N;
+
+  g_section = label;
+  make_sample(&s, n, kTen, kIdentity, kZero3, kind);
+  p = sample_problem(&s);
+
+  /* The size query. */
+  memset(&q, 0, sizeof q);
+  st = pnp_solve(&p, NULL, &q);
+  CHECK_STATUS(st, PNP_ERR_BUFFER_TOO_SMALL);
+  CHECK(q.least_squares.count >= 1 && q.least_squares.count <= PNP_MAX_SOLUTIONS, "size query: least_squares count %zu",
+        q.least_squares.count);
+  CHECK(q.least_squares.requested == 1 && q.least_squares.upper_bound == -1,
+        "size query: least_squares requested %d upper_bound %d", q.least_squares.requested,
+        q.least_squares.upper_bound);
+  CHECK(q.rotation.count == 1 && q.distance.count == 1 && q.orthogonal.count == 1, "size query: counts %zu %zu %zu",
+        q.distance.count, q.rotation.count, q.orthogonal.count);
+  CHECK(q.rotation.upper_bound == 4 && q.distance.upper_bound == 4 && q.orthogonal.upper_bound == 4,
+        "size query: upper bounds %d %d %d (Theorem 4, n >= 5)", q.distance.upper_bound, q.rotation.upper_bound,
+        q.orthogonal.upper_bound);
+  CHECK(q.configuration.n == n, "size query: configuration n %zu", q.configuration.n);
+  CHECK(strstr(q.message, "least_squares") != NULL, "size query message \"%s\" does not name least_squares", q.message);
+  need_rot = q.rotation.count;
+  need_ls = q.least_squares.count;
+  if (need_rot < 1 || need_rot > PNP_MAX_SOLUTIONS || need_ls < 1 || need_ls > PNP_MAX_SOLUTIONS) return;
+
+  /* Only least_squares too small: nothing is written to any array. */
+  prepare_big(&b);
+  memset(rot_canary, 0xA5, sizeof rot_canary);
+  memset(rot_pattern, 0xA5, sizeof rot_pattern);
+  b.result.rotation.solutions = rot_canary;
+  b.result.rotation.depths = NULL;
+  b.result.rotation.distances = NULL;
+  b.result.least_squares.capacity = need_ls - 1;
+  if (need_ls == 1) b.result.least_squares.solutions = NULL;
+  st = pnp_solve(&p, NULL, &b.result);
+  CHECK_STATUS(st, PNP_ERR_BUFFER_TOO_SMALL);
+  CHECK(b.result.least_squares.count == need_ls, "least_squares count %zu after a too-small buffer",
+        b.result.least_squares.count);
+  CHECK(memcmp(rot_canary, rot_pattern, sizeof rot_canary) == 0, "%s",
+        "the rotation buffer was written while least_squares was too small");
+  CHECK(strstr(b.result.message, "least_squares") != NULL && strstr(b.result.message, "rotation") == NULL,
+        "message \"%s\" should name least_squares only", b.result.message);
+
+  /* Exactly enough room, with n-long depth arrays and a canary after each. */
+  prepare_big(&b);
+  for (k = 0; k < PNP_MAX_SOLUTIONS * BIG_N + 1; ++k) rot_depths[k] = ls_depths[k] = -7;
+  b.result.rotation.capacity = need_rot;
+  b.result.rotation.depths = rot_depths;
+  b.result.least_squares.capacity = need_ls;
+  b.result.least_squares.depths = ls_depths;
+  st = pnp_solve(&p, NULL, &b.result);
+  CHECK_STATUS(st, PNP_OK);
+  CHECK(b.result.message[0] == '\0', "message on success: \"%s\"", b.result.message);
+  if (st != PNP_OK) return;
+  CHECK(rot_depths[need_rot * n] == -7, "rotation depths written past capacity * n: %g", rot_depths[need_rot * n]);
+  CHECK(ls_depths[need_ls * n] == -7, "least-squares depths written past capacity * n: %g", ls_depths[need_ls * n]);
+  CHECK(b.result.configuration.points == PNP_POINTS_GENERAL, "points %d", (int)b.result.configuration.points);
+  CHECK(b.result.configuration.ill_conditioned == 0, "ill_conditioned %d", b.result.configuration.ill_conditioned);
+  CHECK(b.result.configuration.condition_number >= 1 && isfinite(b.result.configuration.condition_number),
+        "condition_number %g", b.result.configuration.condition_number);
+  CHECK(b.result.configuration.triple[0] < b.result.configuration.triple[1] &&
+            b.result.configuration.triple[1] < b.result.configuration.triple[2] && b.result.configuration.triple[2] < n,
+        "triple %zu %zu %zu", b.result.configuration.triple[0], b.result.configuration.triple[1],
+        b.result.configuration.triple[2]);
+  CHECK(b.result.mirror_pair.present == 0, "mirror_pair present %d", b.result.mirror_pair.present);
+  CHECK(b.result.family.present == 0, "family present %d", b.result.family.present);
+
+  /* The exact rotation: the true pose, n depths and distances, cost 0, no rms. */
+  CHECK(same_pose(&b.rot[0], kIdentity, kZero3, 1e-9), "rotation 0: |dR| %g |dt| %g", max_diff(b.rot[0].R, kIdentity, 9),
+        max_diff(b.rot[0].t, kZero3, 3));
+  CHECK(b.rot[0].det == 1 && b.rot[0].residual < 1e-9, "rotation 0: det %d residual %g", b.rot[0].det,
+        b.rot[0].residual);
+  CHECK(b.rot[0].cost == 0 && isnan(b.rot[0].rms_px), "rotation 0: cost %g rms_px %g", b.rot[0].cost, b.rot[0].rms_px);
+  check_n_depths(&s, rot_depths, b.rot_distances, 1e-9, "rotation 0");
+  CHECK(b.orth[0].det == 1 && same_pose(&b.orth[0], kIdentity, kZero3, 1e-9), "orthogonal 0: det %d", b.orth[0].det);
+  check_n_depths(&s, b.orth_depths, b.orth_distances, 1e-9, "orthogonal 0");
+  {
+    size_t i;
+    for (i = 0; i < n; ++i)
+      CHECK(near(b.dist_distances[i], norm3(s.X + 3 * i), 1e-9 * norm3(s.X + 3 * i)), "distance 0: X_%zu = %.17g",
+            i + 1, b.dist_distances[i]);
+  }
+
+  /* Least squares: the best minimum is the true pose, at zero cost. */
+  for (k = 0; k < need_ls; ++k) {
+    const pnp_solution_t* l = &b.ls[k];
+    double c[3];
+    mat_t_vec(l->R, l->t, c);
+    c[0] = -c[0];
+    c[1] = -c[1];
+    c[2] = -c[2];
+    CHECK(l->det == 1 && l->mirror_of == -1 && (int)l->p3p_case == 0, "least squares %zu: det %d mirror_of %d case %d", k,
+          l->det, l->mirror_of, (int)l->p3p_case);
+    CHECK(orthonormality_error(l->R) < 1e-12 && near(det3(l->R), 1, 1e-12), "least squares %zu: R not a rotation", k);
+    CHECK(max_diff(c, l->center, 3) < 1e-9, "least squares %zu: center is not -R^T t", k);
+    CHECK(l->cost >= 0 && (k == 0 || l->cost >= b.ls[k - 1].cost), "least squares %zu: cost %g (not sorted?)", k,
+          l->cost);
+    if (kind == PNP_IMAGE_PIXELS)
+      CHECK(isfinite(l->rms_px) && l->rms_px >= 0, "least squares %zu: rms_px %g with intrinsics", k, l->rms_px);
+    else
+      CHECK(isnan(l->rms_px), "least squares %zu: rms_px %g without intrinsics", k, l->rms_px);
+  }
+  CHECK(same_pose(&b.ls[0], kIdentity, kZero3, 1e-8), "least squares 0: |dR| %g |dt| %g",
+        max_diff(b.ls[0].R, kIdentity, 9), max_diff(b.ls[0].t, kZero3, 3));
+  CHECK(b.ls[0].cost < 1e-16 && b.ls[0].residual < 1e-9, "least squares 0: cost %g residual %g", b.ls[0].cost,
+        b.ls[0].residual);
+  if (kind == PNP_IMAGE_PIXELS) CHECK(b.ls[0].rms_px < 1e-6, "least squares 0: rms_px %g", b.ls[0].rms_px);
+  check_n_depths(&s, ls_depths, b.ls_distances, 1e-8, "least squares 0");
+}
+
+/* Six points in the plane Z = 0 (Theorem 5): one rotation and its reflection across the plane. */
+static void check_coplanar(void) {
+  static big_result b;
+  const double M[18] = {-1, -0.5, 0, 1.2, -0.7, 0, 0.9, 1.1, 0, -0.8, 0.9, 0, 0.1, 0.2, 0, 0.4, -1.3, 0};
+  double axis[3] = {0.2, 0.9, 0.3}, R[9], t[3] = {0.1, -0.2, 5}, Rm[9], tm[3];
+  const double na = norm3(axis);
+  pnp_sample s;
+  pnp_problem_t p;
+  pnp_status_t st;
+  size_t k;
+  int plus = -1, minus = -1;
+
+  g_section = "coplanar, 6 points";
+  for (k = 0; k < 3; ++k) axis[k] /= na;
+  axis_angle(axis, 0.4, R);
+  make_sample(&s, 6, M, R, t, PNP_IMAGE_NORMALIZED);
+  p = sample_problem(&s);
+  prepare_big(&b);
+  st = pnp_solve(&p, NULL, &b.result);
+  CHECK_STATUS(st, PNP_OK);
+  if (st != PNP_OK) {
+    fprintf(stderr, "    message: %s\n", b.result.message);
+    return;
+  }
+  CHECK(b.result.configuration.points == PNP_POINTS_COPLANAR, "points %d, want PNP_POINTS_COPLANAR",
+        (int)b.result.configuration.points);
+  CHECK(b.result.rotation.count == 1, "rotation count %zu", b.result.rotation.count);
+  CHECK(b.result.orthogonal.count == 2, "orthogonal count %zu", b.result.orthogonal.count);
+  CHECK(b.result.distance.count == 1, "distance count %zu", b.result.distance.count);
+  CHECK(b.result.rotation.upper_bound == 1 && b.result.orthogonal.upper_bound == 2 && b.result.distance.upper_bound == 1,
+        "upper bounds %d %d %d", b.result.distance.upper_bound, b.result.rotation.upper_bound,
+        b.result.orthogonal.upper_bound);
+  CHECK(b.result.least_squares.requested == 1 && b.result.least_squares.count >= 1, "least_squares requested %d count %zu",
+        b.result.least_squares.requested, b.result.least_squares.count);
+  CHECK(b.result.mirror_pair.present == 0, "mirror_pair present %d for coplanar points", b.result.mirror_pair.present);
+  CHECK(b.result.family.present == 0, "family present %d", b.result.family.present);
+  if (b.result.rotation.count != 1 || b.result.orthogonal.count != 2) return;
+  CHECK(same_pose(&b.rot[0], R, t, 1e-9), "rotation 0: |dR| %g |dt| %g", max_diff(b.rot[0].R, R, 9),
+        max_diff(b.rot[0].t, t, 3));
+  check_n_depths(&s, b.rot_depths, b.rot_distances, 1e-9, "rotation 0");
+  for (k = 0; k < 2; ++k) {
+    if (b.orth[k].det == 1) plus = (int)k;
+    if (b.orth[k].det == -1) minus = (int)k;
+  }
+  CHECK(plus >= 0 && minus >= 0, "orthogonal dets %d %d", b.orth[0].det, b.orth[1].det);
+  if (plus < 0 || minus < 0) return;
+  CHECK(b.orth[plus].mirror_of == minus && b.orth[minus].mirror_of == plus, "mirror_of %d %d", b.orth[0].mirror_of,
+        b.orth[1].mirror_of);
+  CHECK_STATUS(pnp_mirror_pose(M, R, t, Rm, tm), PNP_OK);
+  CHECK(same_pose(&b.orth[minus], Rm, tm, 1e-9), "the det -1 solution is not the reflection across the plane (|dR| %g)",
+        max_diff(b.orth[minus].R, Rm, 9));
+  check_n_depths(&s, b.orth_depths + (size_t)minus * s.n, b.orth_distances + (size_t)minus * s.n, 1e-9,
+                 "orthogonal det -1");
+}
+
+/* Five collinear points (Theorem 6): a family of poses, one distance solution. */
+static void check_collinear_family(void) {
+  static big_result b;
+  const double base[3] = {0.2, -0.1, 0.3}, dir[3] = {1, 0.5, 0.2}, steps[5] = {-1.5, -0.7, 0, 0.6, 1.4};
+  double M[15], axis[3] = {-0.4, 0.2, 0.9}, R[9], t[3] = {0.3, 0.2, 6}, O[3], gap[3], Rf[9], tf[3], X[15];
+  const double angles[3] = {0, 1, 2.5};
+  const double na = norm3(axis);
+  pnp_sample s;
+  pnp_problem_t p;
+  pnp_family_t bad;
+  pnp_status_t st;
+  size_t k, i;
+
+  g_section = "collinear, 5 points";
+  for (k = 0; k < 5; ++k)
+    for (i = 0; i < 3; ++i) M[3 * k + i] = base[i] + steps[k] * dir[i];
+  for (k = 0; k < 3; ++k) axis[k] /= na;
+  axis_angle(axis, 0.3, R);
+  make_sample(&s, 5, M, R, t, PNP_IMAGE_NORMALIZED);
+  p = sample_problem(&s);
+  prepare_big(&b);
+  st = pnp_solve(&p, NULL, &b.result);
+  CHECK_STATUS(st, PNP_OK);
+  if (st != PNP_OK) {
+    fprintf(stderr, "    message: %s\n", b.result.message);
+    return;
+  }
+  CHECK(b.result.configuration.points == PNP_POINTS_COLLINEAR, "points %d", (int)b.result.configuration.points);
+  CHECK(b.result.family.present == 1, "family present %d", b.result.family.present);
+  CHECK(b.result.distance.count == 1, "distance count %zu", b.result.distance.count);
+  CHECK(b.result.rotation.upper_bound == -1 && b.result.orthogonal.upper_bound == -1,
+        "rotation and orthogonal upper bounds %d %d, want -1 (infinite)", b.result.rotation.upper_bound,
+        b.result.orthogonal.upper_bound);
+  CHECK(b.result.least_squares.requested == 1, "least_squares requested %d", b.result.least_squares.requested);
+  CHECK(b.result.mirror_pair.present == 0, "mirror_pair present %d", b.result.mirror_pair.present);
+  if (b.result.family.present != 1) return;
+  for (i = 0; i < 5 && b.result.distance.count == 1; ++i)
+    CHECK(near(b.dist_distances[i], norm3(s.X + 3 * i), 1e-9 * norm3(s.X + 3 * i)), "X_%zu = %.17g, want %.17g", i + 1,
+          b.dist_distances[i], norm3(s.X + 3 * i));
+
+  /* The true optical centre is on the circle. */
+  mat_t_vec(R, t, O);
+  for (i = 0; i < 3; ++i) O[i] = -O[i];
+  sub3(O, b.result.family.circle_center, gap);
+  CHECK(near(norm3(gap), b.result.family.circle_radius, 1e-9 * b.result.family.circle_radius),
+        "|O - circle_center| = %.17g, radius %.17g", norm3(gap), b.result.family.circle_radius);
+  CHECK(fabs(dot3(gap, b.result.family.line_direction)) < 1e-9, "O is off the circle's plane by %g",
+        dot3(gap, b.result.family.line_direction));
+  CHECK(near(norm3(b.result.family.line_direction), 1, 1e-12), "|line_direction| = %.17g",
+        norm3(b.result.family.line_direction));
+
+  /* Every member fits every ray. */
+  for (k = 0; k < 3; ++k) {
+    st = pnp_family_pose(&p, &b.result.family, angles[k], Rf, tf);
+    CHECK_STATUS(st, PNP_OK);
+    if (st != PNP_OK) continue;
+    CHECK(orthonormality_error(Rf) < 1e-12 && near(det3(Rf), 1, 1e-12), "member at %g: R not a rotation", angles[k]);
+    transform(5, M, Rf, tf, X);
+    for (i = 0; i < 5; ++i)
+      CHECK(angle3(X + 3 * i, s.rays + 3 * i) < 1e-9 && X[3 * i + 2] > 0, "member at %g: ray %zu off by %g", angles[k],
+            i + 1, angle3(X + 3 * i, s.rays + 3 * i));
+  }
+
+  /* Bad arguments. */
+  CHECK_STATUS(pnp_family_pose(NULL, &b.result.family, 0, Rf, tf), PNP_ERR_NULL_POINTER);
+  CHECK_STATUS(pnp_family_pose(&p, NULL, 0, Rf, tf), PNP_ERR_NULL_POINTER);
+  CHECK_STATUS(pnp_family_pose(&p, &b.result.family, 0, NULL, tf), PNP_ERR_NULL_POINTER);
+  CHECK_STATUS(pnp_family_pose(&p, &b.result.family, NAN, Rf, tf), PNP_ERR_NOT_FINITE);
+  bad = b.result.family;
+  bad.present = 0;
+  CHECK_STATUS(pnp_family_pose(&p, &bad, 0, Rf, tf), PNP_ERR_INVALID_INPUT);
+  bad = b.result.family;
+  bad.circle_radius = INFINITY;
+  CHECK_STATUS(pnp_family_pose(&p, &bad, 0, Rf, tf), PNP_ERR_NOT_FINITE);
+}
+
+/* (CN1) on five points: 6 quartics whose common roots hold the true y2. */
+static void check_depth_ratios(void) {
+  double axis[3] = {0.3, -0.5, 0.8}, R[9], t[3] = {0.2, 0.1, 0.5};
+  double coeffs[7 * 5], pattern[7 * 5], roots[PNP_MAX_DEPTH_RATIOS + 1], y2;
+  int equations[7 * 2], seen[5][5];
+  const double na = norm3(axis);
+  pnp_sample s;
+  pnp_problem_t p;
+  pnp_status_t st;
+  size_t rows = 99, count = 99, k, best = 0;
+  int i, j;
+
+  g_section = "depth-ratio quartics";
+  for (k = 0; k < 3; ++k) axis[k] /= na;
+  axis_angle(axis, 0.3, R);
+  make_sample(&s, 5, kTen, R, t, PNP_IMAGE_NORMALIZED);
+  y2 = s.X[5] / s.X[2]; /* x2 / x1: the depths are the z of R M + t for rays (u, v, 1) */
+  p = sample_problem(&s);
+
+  st = pnp_depth_ratio_quartics(&p, NULL, NULL, 0, &rows);
+  CHECK_STATUS(st, PNP_ERR_BUFFER_TOO_SMALL);
+  CHECK(rows == 6, "size query: %zu rows, want (n-1)(n-2)/2 = 6", rows);
+
+  for (k = 0; k < 7 * 5; ++k) coeffs[k] = pattern[k] = -7;
+  for (k = 0; k < 7 * 2; ++k) equations[k] = -7;
+  rows = 99;
+  st = pnp_depth_ratio_quartics(&p, coeffs, equations, 5, &rows);
+  CHECK_STATUS(st, PNP_ERR_BUFFER_TOO_SMALL);
+  CHECK(rows == 6, "capacity 5: %zu rows", rows);
+  CHECK(memcmp(coeffs, pattern, sizeof coeffs) == 0, "%s", "a too-small coefficient buffer was written");
+  for (k = 0; k < 7 * 2; ++k) CHECK(equations[k] == -7, "a too-small equations buffer was written at %zu", k);
+
+  st = pnp_depth_ratio_quartics(&p, coeffs, equations, 7, &rows);
+  CHECK_STATUS(st, PNP_OK);
+  CHECK(rows == 6, "%zu rows", rows);
+  CHECK(memcmp(coeffs + 6 * 5, pattern + 6 * 5, 5 * sizeof *coeffs) == 0, "%s", "the spare row was written");
+  CHECK(equations[12] == -7 && equations[13] == -7, "%s", "the spare equation was written");
+  if (st != PNP_OK || rows != 6) return;
+  memset(seen, 0, sizeof seen);
+  for (k = 0; k < 6; ++k) {
+    i = equations[2 * k];
+    j = equations[2 * k + 1];
+    CHECK(i >= 2 && i <= 4 && j >= i && j <= 4, "equation %zu is (%d, %d)", k, i, j);
+    if (i >= 2 && i <= 4 && j >= i && j <= 4) ++seen[i][j];
+  }
+  for (i = 2; i <= 4; ++i)
+    for (j = i; j <= 4; ++j) CHECK(seen[i][j] == 1, "equation (%d, %d) appears %d times", i, j, seen[i][j]);
+  /* Equations without the optional array. */
+  CHECK_STATUS(pnp_depth_ratio_quartics(&p, coeffs, NULL, 6, &rows), PNP_OK);
+
+  /* The common roots: a size query, a buffer too small, then enough room. */
+  st = pnp_common_depth_ratios(coeffs, rows, NULL, 0, &count);
+  CHECK(count >= 1 && count <= PNP_MAX_DEPTH_RATIOS, "size query: %zu common roots", count);
+  CHECK_STATUS(st, count == 0 ? PNP_OK : PNP_ERR_BUFFER_TOO_SMALL);
+  if (count >= 1 && count <= PNP_MAX_DEPTH_RATIOS) {
+    for (k = 0; k < PNP_MAX_DEPTH_RATIOS + 1; ++k) roots[k] = -7;
+    CHECK_STATUS(pnp_common_depth_ratios(coeffs, rows, roots, count - 1, &count), PNP_ERR_BUFFER_TOO_SMALL);
+    for (k = 0; k < PNP_MAX_DEPTH_RATIOS + 1; ++k) CHECK(roots[k] == -7, "a too-small root buffer was written at %zu", k);
+  }
+  for (k = 0; k < PNP_MAX_DEPTH_RATIOS + 1; ++k) roots[k] = -7;
+  st = pnp_common_depth_ratios(coeffs, rows, roots, PNP_MAX_DEPTH_RATIOS, &count);
+  CHECK_STATUS(st, PNP_OK);
+  CHECK(count >= 1 && count <= PNP_MAX_DEPTH_RATIOS, "%zu common roots", count);
+  CHECK(roots[PNP_MAX_DEPTH_RATIOS] == -7, "%s", "a root was written past capacity");
+  for (k = 0; k < count && k < PNP_MAX_DEPTH_RATIOS; ++k) {
+    if (fabs(roots[k] - y2) < fabs(roots[best] - y2)) best = k;
+    if (k > 0) CHECK(roots[k] >= roots[k - 1], "roots not ascending: %.17g after %.17g", roots[k], roots[k - 1]);
+  }
+  CHECK(count >= 1 && near(roots[best], y2, 1e-8), "no common root near the true y2 = %.17g (nearest %.17g of %zu)", y2,
+        roots[best], count);
+
+  /* Bad arguments. */
+  CHECK_STATUS(pnp_depth_ratio_quartics(NULL, coeffs, NULL, 6, &rows), PNP_ERR_NULL_POINTER);
+  CHECK_STATUS(pnp_depth_ratio_quartics(&p, coeffs, NULL, 6, NULL), PNP_ERR_NULL_POINTER);
+  CHECK_STATUS(pnp_depth_ratio_quartics(&p, NULL, NULL, 6, &rows), PNP_ERR_NULL_POINTER);
+  CHECK_STATUS(pnp_common_depth_ratios(coeffs, 6, roots, PNP_MAX_DEPTH_RATIOS, NULL), PNP_ERR_NULL_POINTER);
+  CHECK_STATUS(pnp_common_depth_ratios(NULL, 6, roots, PNP_MAX_DEPTH_RATIOS, &count), PNP_ERR_NULL_POINTER);
+  CHECK_STATUS(pnp_common_depth_ratios(coeffs, 6, NULL, PNP_MAX_DEPTH_RATIOS, &count), PNP_ERR_NULL_POINTER);
+  CHECK_STATUS(pnp_common_depth_ratios(NULL, 0, NULL, 0, &count), PNP_OK);
+  CHECK(count == 0, "no rows: %zu roots", count);
+  p.n = 3;
+  CHECK_STATUS(pnp_depth_ratio_quartics(&p, coeffs, NULL, 6, &rows), PNP_ERR_INVALID_COUNT);
+}
+
+/* Result 3: the equilateral P3P problem plus two points on the line O O'. */
+static void check_mirror_pair(const fixture* f) {
+  static full_result fr;
+  static big_result b;
+  const double lambdas[2] = {0.25, 0.8}, refused[2] = {0.5, 2};
+  double M[3 * 6], img[2 * 6], Mpattern[3 * 6], ipattern[2 * 6];
+  pnp_problem_t p3 = problem_of(f, PNP_IMAGE_NORMALIZED), p;
+  pnp_status_t st;
+  size_t n_out = 99, k;
+  int truth = -1, a, c;
+
+  g_section = "mirror pair";
+  prepare(&fr);
+  CHECK_STATUS(pnp_solve(&p3, NULL, &fr.result), PNP_OK);
+  for (k = 0; k < fr.result.rotation.count && k < PNP_MAX_SOLUTIONS; ++k)
+    if (same_pose(&fr.rot[k], f->R, f->t, 1e-9)) truth = (int)k;
+  CHECK(truth >= 0, "%s", "the true pose is not among the rotation solutions");
+  if (truth < 0) return;
+
+  st = pnp_construct_mirror_pair(&p3, truth, lambdas, 2, NULL, NULL, 0, &n_out);
+  CHECK_STATUS(st, PNP_ERR_BUFFER_TOO_SMALL);
+  CHECK(n_out == 5, "size query: n_out %zu, want 5", n_out);
+  for (k = 0; k < 18; ++k) M[k] = Mpattern[k] = -7;
+  for (k = 0; k < 12; ++k) img[k] = ipattern[k] = -7;
+  st = pnp_construct_mirror_pair(&p3, truth, lambdas, 2, M, img, 4, &n_out);
+  CHECK_STATUS(st, PNP_ERR_BUFFER_TOO_SMALL);
+  CHECK(n_out == 5, "capacity 4: n_out %zu", n_out);
+  CHECK(memcmp(M, Mpattern, sizeof M) == 0 && memcmp(img, ipattern, sizeof img) == 0, "%s",
+        "a too-small point buffer was written");
+  st = pnp_construct_mirror_pair(&p3, truth, lambdas, 2, M, img, 6, &n_out);
+  CHECK_STATUS(st, PNP_OK);
+  CHECK(n_out == 5, "n_out %zu", n_out);
+  CHECK(memcmp(M + 15, Mpattern + 15, 3 * sizeof *M) == 0 && memcmp(img + 10, ipattern + 10, 2 * sizeof *img) == 0,
+        "%s", "the spare point was written");
+  if (st != PNP_OK || n_out != 5) return;
+  CHECK(max_diff(M, f->M, 9) == 0 && max_diff(img, f->normalized, 6) == 0, "%s", "the first three points changed");
+  for (k = 3; k < 5; ++k) {
+    /* O = (0, 0, 2), O' = (0, 0, -2): M = (0, 0, 2 - 4 lambda), seen at the image centre. */
+    const double want[3] = {0, 0, 2 - 4 * lambdas[k - 3]};
+    CHECK(max_diff(M + 3 * k, want, 3) < 1e-12, "M_%zu = (%.17g %.17g %.17g)", k + 1, M[3 * k], M[3 * k + 1],
+          M[3 * k + 2]);
+    CHECK(fabs(img[2 * k]) < 1e-12 && fabs(img[2 * k + 1]) < 1e-12, "m_%zu = (%g %g)", k + 1, img[2 * k],
+          img[2 * k + 1]);
+  }
+
+  memset(&p, 0, sizeof p);
+  p.n = n_out;
+  p.object_points = M;
+  p.image_kind = PNP_IMAGE_NORMALIZED;
+  p.image_points = img;
+  prepare_big(&b);
+  st = pnp_solve(&p, NULL, &b.result);
+  CHECK_STATUS(st, PNP_OK);
+  if (st != PNP_OK) {
+    fprintf(stderr, "    message: %s\n", b.result.message);
+    return;
+  }
+  CHECK(b.result.mirror_pair.present == 1, "mirror_pair present %d", b.result.mirror_pair.present);
+  CHECK(b.result.mirror_pair.only_solutions == 1, "only_solutions %d", b.result.mirror_pair.only_solutions);
+  CHECK(b.result.orthogonal.count == 2, "orthogonal count %zu", b.result.orthogonal.count);
+  CHECK(b.result.rotation.count == 1, "rotation count %zu", b.result.rotation.count);
+  CHECK(b.result.mirror_pair.line_distance >= 0 && b.result.mirror_pair.line_distance < 1e-9, "line_distance %g",
+        b.result.mirror_pair.line_distance);
+  CHECK(b.result.mirror_pair.image_spread >= 0 && b.result.mirror_pair.image_spread < 1e-9, "image_spread %g",
+        b.result.mirror_pair.image_spread);
+  a = b.result.mirror_pair.orthogonal[0];
+  c = b.result.mirror_pair.orthogonal[1];
+  CHECK(a >= 0 && c >= 0 && (size_t)a < b.result.orthogonal.count && (size_t)c < b.result.orthogonal.count && a != c,
+        "mirror_pair.orthogonal = {%d, %d}", a, c);
+  if (a >= 0 && c >= 0 && a < PNP_MAX_SOLUTIONS && c < PNP_MAX_SOLUTIONS) {
+    CHECK(b.orth[a].det == 1 && b.orth[c].det == -1, "dets %d %d, want +1 first", b.orth[a].det, b.orth[c].det);
+    CHECK(same_pose(&b.orth[a], f->R, f->t, 1e-9), "%s", "the det +1 one is not the true pose");
+  }
+  CHECK(b.result.mirror_pair.rotation == 0, "mirror_pair.rotation %d", b.result.mirror_pair.rotation);
+
+  /* What the construction refuses, and bad arguments. */
+  CHECK_STATUS(pnp_construct_mirror_pair(&p3, truth, refused, 1, M, img, 6, &n_out), PNP_ERR_INVALID_INPUT);
+  CHECK_STATUS(pnp_construct_mirror_pair(&p3, truth, refused + 1, 1, M, img, 6, &n_out), PNP_ERR_INVALID_INPUT);
+  CHECK_STATUS(pnp_construct_mirror_pair(&p3, 4, lambdas, 2, M, img, 6, &n_out), PNP_ERR_INVALID_INPUT);
+  CHECK_STATUS(pnp_construct_mirror_pair(NULL, truth, lambdas, 2, M, img, 6, &n_out), PNP_ERR_NULL_POINTER);
+  CHECK_STATUS(pnp_construct_mirror_pair(&p3, truth, lambdas, 2, M, img, 6, NULL), PNP_ERR_NULL_POINTER);
+  CHECK_STATUS(pnp_construct_mirror_pair(&p3, truth, NULL, 2, M, img, 6, &n_out), PNP_ERR_NULL_POINTER);
+  CHECK_STATUS(pnp_construct_mirror_pair(&p3, truth, lambdas, 2, NULL, img, 6, &n_out), PNP_ERR_NULL_POINTER);
+  p.n = 5; /* a P3P problem is needed */
+  CHECK_STATUS(pnp_construct_mirror_pair(&p, 0, lambdas, 2, M, img, 6, &n_out), PNP_ERR_INVALID_COUNT);
+}
+
 int main(void) {
   fixture f;
   make_equilateral(&f);
@@ -992,6 +1510,12 @@ int main(void) {
   check_bad_input(&f);
   check_conversions(&f);
   check_theorem3();
+  check_ten_points(PNP_IMAGE_NORMALIZED, "10 points, normalized");
+  check_ten_points(PNP_IMAGE_PIXELS, "10 points, pixels");
+  check_coplanar();
+  check_collinear_family();
+  check_depth_ratios();
+  check_mirror_pair(&f);
   printf("%d passed, %d failed\n", g_passed, g_failed);
   return g_failed == 0 ? 0 : 1;
 }

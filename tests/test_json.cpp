@@ -80,7 +80,7 @@ void require_pose(const OrderedJson& j, const pnpkit::PoseSolution& s, bool orth
   }
   require_vector(j.at("depths"), s.depths.size(), "depths");
   require_vector(j.at("distances"), s.distances.size(), "distances");
-  REQUIRE(s.depths.size() == 3);
+  REQUIRE(s.depths.size() >= 3);
   for (std::size_t k = 0; k < s.depths.size(); ++k) {
     require_same(j.at("depths")[k].get<double>(), s.depths[k], "depths");
     require_same(j.at("distances")[k].get<double>(), s.distances[k], "distances");
@@ -176,7 +176,8 @@ TEST_CASE("json: result fields come in the documented order, id first", "[json]"
   for (auto it = out.at("configuration").begin(); it != out.at("configuration").end(); ++it) {
     config_keys.push_back(it.key());
   }
-  REQUIRE(config_keys == std::vector<std::string>{"n", "points", "rays", "notes"});
+  REQUIRE(config_keys ==
+          std::vector<std::string>{"n", "points", "rays", "notes", "ill_conditioned", "condition_number"});
   std::vector<std::string> set_keys;
   for (auto it = out.at("rotation").begin(); it != out.at("rotation").end(); ++it) set_keys.push_back(it.key());
   REQUIRE(set_keys == std::vector<std::string>{"count", "upper_bound", "solutions"});
@@ -415,13 +416,26 @@ TEST_CASE("json: value errors come from the core, mapped to the error object", "
     INFO(out.dump());
     REQUIRE(out.at("error").at("code") == "coincident_points");
   }
-  SECTION("four points are not a P3P problem") {
+  SECTION("two points are too few") {
     Json j = equilateral();
-    j["object_points"].push_back({0, 0, 1});
-    j["image_points"].push_back({0, 0});
+    j["object_points"].erase(2);
+    j["image_points"].erase(2);
     const OrderedJson out = pj::solve_json(j);
     INFO(out.dump());
-    REQUIRE(out.contains("error"));
+    REQUIRE(out.at("id") == "eq");
+    REQUIRE(out.at("error").at("code") == "invalid_count");
+  }
+  SECTION("four points are solved (n >= 4 is no longer an error)") {
+    Json j = equilateral();
+    j["object_points"].push_back({0.3, 0.2, 0.4});  // seen by the camera at (0, 0, 2) looking down
+    j["image_points"].push_back({0.3 / 1.6, -0.2 / 1.6});
+    bool ok = false;
+    const OrderedJson out = pj::solve_json(j, &ok);
+    INFO(out.dump());
+    REQUIRE(ok);
+    REQUIRE(out.at("configuration").at("n") == 4);
+    REQUIRE(out.at("rotation").at("count").get<int>() >= 1);
+    REQUIRE(out.contains("least_squares"));
   }
 }
 
@@ -531,4 +545,300 @@ TEST_CASE("json: a Theorem 3 construction is a problem line that solves to four 
   REQUIRE(ok);
   REQUIRE(out.at("id") == "t3");
   REQUIRE(out.at("rotation").at("count") == 4);
+}
+
+// ---- n >= 4 ----
+
+namespace {
+
+// Points seen by the camera (R, t): normalized image points, or pixels through K.
+pnpkit::Problem seen_by(const std::vector<pnpkit::Vec3>& points, const pnpkit::Mat3& R, const pnpkit::Vec3& t,
+                        bool pixels = false) {
+  pnpkit::Problem p;
+  p.image_kind = pixels ? pnpkit::ImageKind::pixels : pnpkit::ImageKind::normalized;
+  p.intrinsics = pnpkit::Intrinsics{800, 780, 320, 240, 0.5};
+  for (const pnpkit::Vec3& M : points) {
+    const pnpkit::Vec3 X = R * M + t;
+    const double u = X.x() / X.z(), v = X.y() / X.z();
+    p.object_points.push_back(M);
+    if (pixels) {
+      p.image_points.emplace_back(p.intrinsics.fx * u + p.intrinsics.skew * v + p.intrinsics.cx,
+                                  p.intrinsics.fy * v + p.intrinsics.cy);
+    } else {
+      p.image_points.emplace_back(u, v);
+    }
+  }
+  return p;
+}
+
+// Solves and prints; the JSON through text and back, so the printed numbers are covered too.
+struct Solved {
+  pnpkit::Normalized normalized;
+  pnpkit::Result result;
+  Json json;
+};
+
+Solved solve_to_json(const pnpkit::Problem& p, const std::string& id) {
+  Solved s;
+  s.normalized = require_ok(pnpkit::normalize(p));
+  s.result = require_ok(pnpkit::solve(s.normalized));
+  s.json = Json::parse(pj::to_line(pj::result_to_json(id, s.result, &s.normalized)));
+  return s;
+}
+
+void require_same_vec(const Json& j, const pnpkit::Vec3& v, const std::string& what) {
+  require_vector(OrderedJson(j), 3, what);
+  for (std::size_t k = 0; k < 3; ++k) require_same(j[k].get<double>(), v(static_cast<Eigen::Index>(k)), what);
+}
+
+// The configuration's n >= 4 fields, equal to the C++ ones.
+void require_configuration(const Json& c, const pnpkit::Configuration& cc) {
+  REQUIRE(c.at("n") == cc.n);
+  REQUIRE(c.at("ill_conditioned").is_boolean());
+  REQUIRE(c.at("ill_conditioned").get<bool>() == cc.ill_conditioned);
+  REQUIRE(c.at("condition_number").is_number());
+  require_same(c.at("condition_number").get<double>(), cc.condition_number, "condition_number");
+  REQUIRE(c.at("triple").is_array());
+  REQUIRE(c.at("triple").size() == 3);
+  for (std::size_t k = 0; k < 3; ++k) {
+    REQUIRE(c.at("triple")[k].is_number_integer());
+    REQUIRE(c.at("triple")[k].get<int>() == cc.triple[k]);
+  }
+}
+
+// least_squares {solutions: [{R, t, center, residual, cost, rms_px?}]}, equal to the C++ set.
+void require_least_squares(const Json& j, const pnpkit::Result& r, bool with_rms) {
+  REQUIRE(r.has_least_squares);
+  const Json& ls = j.at("least_squares");
+  REQUIRE(ls.is_object());
+  REQUIRE(ls.at("solutions").is_array());
+  REQUIRE(ls.at("solutions").size() == r.least_squares.size());
+  for (std::size_t i = 0; i < r.least_squares.size(); ++i) {
+    const Json& js = ls.at("solutions")[i];
+    const pnpkit::LeastSquaresSolution& s = r.least_squares[i];
+    INFO("least_squares[" << i << "] = " << js.dump());
+    require_matrix3(OrderedJson(js.at("R")), "R");
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b)
+        require_same(js.at("R")[static_cast<std::size_t>(a)][static_cast<std::size_t>(b)].get<double>(), s.R(a, b), "R");
+    require_same_vec(js.at("t"), s.t, "t");
+    require_same_vec(js.at("center"), s.center, "center");
+    require_same(js.at("residual").get<double>(), s.residual, "residual");
+    require_same(js.at("cost").get<double>(), s.cost, "cost");
+    REQUIRE(js.contains("rms_px") == with_rms);
+    REQUIRE(s.rms_px.has_value() == with_rms);
+    if (with_rms) require_same(js.at("rms_px").get<double>(), *s.rms_px, "rms_px");
+  }
+}
+
+// Ten points in general position, in front of a camera with a generic pose.
+std::vector<pnpkit::Vec3> ten_points(const pnpkit::Mat3& R, const pnpkit::Vec3& t, Rng& rng) {
+  std::vector<pnpkit::Vec3> points;
+  for (int i = 0; i < 10; ++i) {
+    const pnpkit::Vec3 X(rng.uniform(-1.5, 1.5), rng.uniform(-1.5, 1.5), rng.uniform(4, 8));  // camera frame
+    points.push_back(R.transpose() * (X - t));
+  }
+  return points;
+}
+
+}  // namespace
+
+TEST_CASE("json: a noise-free 10-point problem carries least_squares and the configuration fields", "[json]") {
+  Rng rng(Catch::getResultCapture().getCurrentTestName());
+  const pnpkit::Mat3 R = rng.rotation();
+  const pnpkit::Vec3 t(0.3, -0.2, 0.5);
+  const std::vector<pnpkit::Vec3> points = ten_points(R, t, rng);
+  for (const bool pixels : {false, true}) {
+    INFO((pixels ? "pixels" : "normalized"));
+    const Solved s = solve_to_json(seen_by(points, R, t, pixels), "ten");
+    const Json& j = s.json;
+    INFO(j.dump());
+    REQUIRE(j.at("id") == "ten");
+    REQUIRE(j.at("configuration").at("points") == "general");
+    require_configuration(j.at("configuration"), s.result.configuration);
+    REQUIRE(j.at("configuration").at("ill_conditioned") == false);
+    REQUIRE(j.at("rotation").at("count") == 1);
+    REQUIRE(j.at("rotation").at("upper_bound") == 4);
+    REQUIRE_FALSE(j.at("rotation").contains("family"));
+    REQUIRE_FALSE(j.at("orthogonal").contains("family"));
+    REQUIRE_FALSE(j.contains("mirror_pair"));
+    const Json& rot = j.at("rotation").at("solutions")[0];
+    REQUIRE(rot.at("depths").size() == 10);
+    REQUIRE(rot.at("distances").size() == 10);
+    REQUIRE_FALSE(rot.contains("cost"));  // exact solutions carry no cost
+    REQUIRE(s.result.least_squares.size() >= 1);
+    require_least_squares(j, s.result, pixels);
+    // The best minimum is the true pose, at zero cost.
+    const pnpkit::LeastSquaresSolution& best = s.result.least_squares[0];
+    assert_near(best.R, R, 1e-8, "least_squares[0].R");
+    assert_near(best.t, t, 1e-8, "least_squares[0].t");
+    REQUIRE(best.cost < 1e-12);
+    // Keys in order: the extra sets after the documented ones.
+    std::vector<std::string> keys;
+    const OrderedJson ordered = pj::result_to_json(std::string("ten"), s.result, &s.normalized);
+    for (auto it = ordered.begin(); it != ordered.end(); ++it) keys.push_back(it.key());
+    REQUIRE(keys == std::vector<std::string>{"id", "configuration", "distance", "rotation", "orthogonal", "least_squares"});
+  }
+}
+
+TEST_CASE("json: a coplanar 6-point problem has one rotation and its reflection", "[json]") {
+  const std::vector<pnpkit::Vec3> points = {{-1, -0.5, 0}, {1.2, -0.7, 0}, {0.9, 1.1, 0},
+                                            {-0.8, 0.9, 0}, {0.1, 0.2, 0},  {0.4, -1.3, 0}};
+  const pnpkit::Mat3 R = Eigen::AngleAxisd(0.4, pnpkit::Vec3(0.2, 0.9, 0.3).normalized()).toRotationMatrix();
+  const pnpkit::Vec3 t(0.1, -0.2, 5);
+  const Solved s = solve_to_json(seen_by(points, R, t), "plane");
+  const Json& j = s.json;
+  INFO(j.dump());
+  REQUIRE(j.at("configuration").at("points") == "coplanar");
+  require_configuration(j.at("configuration"), s.result.configuration);
+  REQUIRE(j.at("rotation").at("count") == 1);
+  REQUIRE(j.at("rotation").at("upper_bound") == 1);
+  REQUIRE(j.at("orthogonal").at("count") == 2);
+  REQUIRE(j.at("orthogonal").at("upper_bound") == 2);
+  REQUIRE(j.at("distance").at("count") == 1);
+  REQUIRE_FALSE(j.at("rotation").contains("family"));
+  REQUIRE_FALSE(j.contains("mirror_pair"));
+  const Json& orth = j.at("orthogonal").at("solutions");
+  REQUIRE(orth[0].at("det").get<int>() == -orth[1].at("det").get<int>());
+  REQUIRE(orth[0].at("mirror_of") == 1);
+  REQUIRE(orth[1].at("mirror_of") == 0);
+  for (std::size_t i = 0; i < 2; ++i) require_pose(OrderedJson(orth[i]), s.result.orthogonal.solutions[i], true);
+  assert_near(s.result.rotation.solutions.at(0).R, R, 1e-9, "R");
+  require_least_squares(j, s.result, false);
+  REQUIRE(s.result.least_squares.size() >= 1);
+}
+
+TEST_CASE("json: collinear points give a family inside rotation and orthogonal, upper_bound null", "[json]") {
+  std::vector<pnpkit::Vec3> points;
+  for (double step : {-1.5, -0.7, 0.0, 0.6, 1.4}) points.push_back(pnpkit::Vec3(0.2, -0.1, 0.3) + step * pnpkit::Vec3(1, 0.5, 0.2));
+  const pnpkit::Mat3 R = Eigen::AngleAxisd(0.3, pnpkit::Vec3(-0.4, 0.2, 0.9).normalized()).toRotationMatrix();
+  const pnpkit::Vec3 t(0.3, 0.2, 6);
+  const Solved s = solve_to_json(seen_by(points, R, t), "line");
+  const Json& j = s.json;
+  INFO(j.dump());
+  REQUIRE(j.at("configuration").at("points") == "collinear");
+  require_configuration(j.at("configuration"), s.result.configuration);
+  REQUIRE(s.result.family.has_value());
+  const pnpkit::Family& f = *s.result.family;
+  for (const char* set : {"rotation", "orthogonal"}) {
+    INFO(set);
+    const Json& js = j.at(set);
+    REQUIRE(js.at("upper_bound").is_null());
+    REQUIRE(js.at("count") == 0);
+    const Json& fam = js.at("family");
+    require_same_vec(fam.at("line_point"), f.line_point, "line_point");
+    require_same_vec(fam.at("line_direction"), f.line_direction, "line_direction");
+    require_same_vec(fam.at("circle_center"), f.circle_center, "circle_center");
+    require_same(fam.at("circle_radius").get<double>(), f.circle_radius, "circle_radius");
+    // Next to upper_bound, before the solutions.
+    std::vector<std::string> keys;
+    const OrderedJson ordered = pj::result_to_json(std::string("line"), s.result, &s.normalized);
+    for (auto it = ordered.at(set).begin(); it != ordered.at(set).end(); ++it) keys.push_back(it.key());
+    REQUIRE(keys == std::vector<std::string>{"count", "upper_bound", "family", "solutions"});
+  }
+  REQUIRE(j.at("distance").at("count") == 1);
+  REQUIRE_FALSE(j.at("distance").contains("family"));
+  const Json& X = j.at("distance").at("solutions")[0].at("distances");
+  REQUIRE(X.size() == points.size());
+  for (std::size_t i = 0; i < points.size(); ++i)
+    assert_near(X[i].get<double>(), (R * points[i] + t).norm(), 1e-9 * (R * points[i] + t).norm(), "X_i");
+  REQUIRE_FALSE(j.contains("mirror_pair"));
+  require_least_squares(j, s.result, false);
+}
+
+TEST_CASE("json: a Result 3 problem from construct_mirror_pair carries mirror_pair", "[json]") {
+  const pj::ParsedProblem p3 = parse_ok(equilateral());
+  const pnpkit::Result r3 = require_ok(pnpkit::solve(p3.problem));
+  // The true camera: at (0, 0, 2), looking down.
+  const pnpkit::Mat3 R_true = pnpkit::Vec3(1, -1, -1).asDiagonal();
+  int truth = -1;
+  for (int k = 0; k < r3.rotation.count(); ++k)
+    if ((r3.rotation.solutions[static_cast<std::size_t>(k)].R - R_true).cwiseAbs().maxCoeff() < 1e-9) truth = k;
+  REQUIRE(truth >= 0);
+  const pnpkit::Problem five = require_ok(pnpkit::construct_mirror_pair(p3.problem, truth, {0.25, 0.8}));
+  REQUIRE(five.object_points.size() == 5);
+  const Solved s = solve_to_json(five, "mirror");
+  const Json& j = s.json;
+  INFO(j.dump());
+  require_configuration(j.at("configuration"), s.result.configuration);
+  REQUIRE(s.result.mirror_pair.has_value());
+  const pnpkit::MirrorPair& m = *s.result.mirror_pair;
+  const Json& jm = j.at("mirror_pair");
+  REQUIRE(jm.at("orthogonal").is_array());
+  REQUIRE(jm.at("orthogonal").size() == 2);
+  REQUIRE(jm.at("orthogonal")[0] == m.orthogonal[0]);
+  REQUIRE(jm.at("orthogonal")[1] == m.orthogonal[1]);
+  REQUIRE(jm.at("rotation") == m.rotation);
+  require_same(jm.at("line_distance").get<double>(), m.line_distance, "line_distance");
+  require_same(jm.at("image_spread").get<double>(), m.image_spread, "image_spread");
+  REQUIRE(jm.at("only_solutions") == true);
+  REQUIRE(j.at("orthogonal").at("count") == 2);
+  REQUIRE(j.at("rotation").at("count") == 1);
+  const Json& orth = j.at("orthogonal").at("solutions");
+  REQUIRE(orth[jm.at("orthogonal")[0].get<std::size_t>()].at("det") == 1);
+  REQUIRE(orth[jm.at("orthogonal")[1].get<std::size_t>()].at("det") == -1);
+  REQUIRE(jm.at("line_distance").get<double>() < 1e-9);
+  REQUIRE(jm.at("image_spread").get<double>() < 1e-9);
+  std::vector<std::string> keys;
+  const OrderedJson ordered = pj::result_to_json(std::string("mirror"), s.result, &s.normalized);
+  for (auto it = ordered.begin(); it != ordered.end(); ++it) keys.push_back(it.key());
+  REQUIRE(keys == std::vector<std::string>{"id", "configuration", "distance", "rotation", "orthogonal", "mirror_pair",
+                                           "least_squares"});
+}
+
+TEST_CASE("json: the n >= 4 fields map a hand-made Result field by field", "[json]") {
+  pnpkit::Result r;
+  r.configuration.n = 5;
+  r.configuration.ill_conditioned = true;
+  r.configuration.condition_number = 1234.5;
+  r.configuration.triple = {0, 2, 4};
+  r.rotation.requested = r.orthogonal.requested = true;
+  pnpkit::MirrorPair m;
+  m.orthogonal = {1, 0};
+  m.rotation = -1;  // e.g. rotation not requested: printed as null
+  m.line_distance = 0.125;
+  m.image_spread = 0.25;
+  m.only_solutions = false;
+  r.mirror_pair = m;
+  r.has_least_squares = true;
+  pnpkit::LeastSquaresSolution a, b;
+  a.cost = 0.5;
+  a.rms_px = 0.75;
+  b.cost = 2;
+  r.least_squares = {a, b};
+  const OrderedJson j = pj::result_to_json(std::string("made"), r);
+  INFO(j.dump());
+  const OrderedJson& c = j.at("configuration");
+  REQUIRE(c.at("ill_conditioned") == true);
+  REQUIRE(c.at("condition_number") == 1234.5);
+  REQUIRE(c.at("triple") == OrderedJson::array({0, 2, 4}));
+  REQUIRE(j.at("mirror_pair").at("orthogonal") == OrderedJson::array({1, 0}));
+  REQUIRE(j.at("mirror_pair").at("rotation").is_null());
+  REQUIRE(j.at("mirror_pair").at("only_solutions") == false);
+  REQUIRE(j.at("least_squares").at("solutions").size() == 2);
+  REQUIRE(j.at("least_squares").at("solutions")[0].at("rms_px") == 0.75);
+  REQUIRE_FALSE(j.at("least_squares").at("solutions")[1].contains("rms_px"));
+  REQUIRE(j.at("least_squares").at("solutions")[1].at("cost") == 2.0);
+  REQUIRE_FALSE(j.at("rotation").contains("family"));
+  REQUIRE(j.at("rotation").at("upper_bound").is_null());
+
+  // A family, and an empty least-squares set (collinear points).
+  pnpkit::Family f;
+  f.circle_radius = 1.5;
+  r.family = f;
+  r.mirror_pair.reset();
+  r.least_squares.clear();
+  const OrderedJson k = pj::result_to_json(std::nullopt, r);
+  REQUIRE(k.at("rotation").at("family").at("circle_radius") == 1.5);
+  REQUIRE(k.at("orthogonal").at("family").at("line_direction") == OrderedJson::array({1.0, 0.0, 0.0}));
+  REQUIRE_FALSE(k.contains("mirror_pair"));
+  REQUIRE(k.at("least_squares").at("solutions").empty());
+
+  // n = 3: no triple, no least squares.
+  pnpkit::Result p3;
+  p3.configuration.n = 3;
+  const OrderedJson l = pj::result_to_json(std::nullopt, p3);
+  REQUIRE_FALSE(l.at("configuration").contains("triple"));
+  REQUIRE(l.at("configuration").at("ill_conditioned") == false);
+  REQUIRE_FALSE(l.contains("least_squares"));
 }

@@ -7,12 +7,14 @@
 #include "pnpkit/pnpkit.h"
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstring>
 #include <exception>
 #include <initializer_list>
 #include <limits>
 #include <new>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,6 +49,7 @@ static_assert(PNP_CASE_II == static_cast<int>(pnpkit::P3PCase::ii), "case ii");
 static_assert(PNP_CASE_III == static_cast<int>(pnpkit::P3PCase::iii), "case iii");
 static_assert(PNP_CASE_IV == static_cast<int>(pnpkit::P3PCase::iv), "case iv");
 static_assert(PNP_MESSAGE_CAPACITY >= 2, "PNP_MESSAGE_CAPACITY");
+static_assert(PNP_MAX_DEPTH_RATIOS == 4, "a quartic has at most 4 roots");
 
 namespace {
 
@@ -223,6 +226,38 @@ void from_configuration(const pnpkit::Configuration& c, pnp_configuration_t& out
   const std::size_t notes = c.notes.size() < PNP_MAX_NOTES ? c.notes.size() : PNP_MAX_NOTES;
   out.note_count = notes;
   for (std::size_t i = 0; i < notes; ++i) copy_text(out.notes[i], c.notes[i]);
+  out.ill_conditioned = c.ill_conditioned ? 1 : 0;
+  out.condition_number = c.condition_number;
+  for (std::size_t i = 0; i < 3; ++i) out.triple[i] = c.triple[i] > 0 ? static_cast<std::size_t>(c.triple[i]) : 0;
+}
+
+// Absent: present 0, indices -1, numbers 0.
+void reset_mirror_pair(pnp_mirror_pair_t& out) {
+  std::memset(&out, 0, sizeof out);
+  out.orthogonal[0] = out.orthogonal[1] = -1;
+  out.rotation = -1;
+}
+
+void from_mirror_pair(const std::optional<pnpkit::MirrorPair>& pair, pnp_mirror_pair_t& out) {
+  reset_mirror_pair(out);
+  if (!pair) return;
+  out.present = 1;
+  out.orthogonal[0] = pair->orthogonal[0];
+  out.orthogonal[1] = pair->orthogonal[1];
+  out.rotation = pair->rotation;
+  out.line_distance = pair->line_distance;
+  out.image_spread = pair->image_spread;
+  out.only_solutions = pair->only_solutions ? 1 : 0;
+}
+
+void from_family(const std::optional<pnpkit::Family>& family, pnp_family_t& out) {
+  std::memset(&out, 0, sizeof out);
+  if (!family) return;
+  out.present = 1;
+  from_vec3(family->line_point, out.line_point);
+  from_vec3(family->line_direction, out.line_direction);
+  from_vec3(family->circle_center, out.circle_center);
+  out.circle_radius = family->circle_radius;
 }
 
 // ---- Arguments ----
@@ -428,6 +463,8 @@ void write_distance_solutions(const std::vector<pnpkit::DistanceSolution>& sols,
     c.det = 0;
     c.mirror_of = -1;
     c.p3p_case = from_case(s.p3p_case);
+    c.cost = 0;
+    c.rms_px = std::numeric_limits<double>::quiet_NaN();
     for (std::size_t i = 0; i < n; ++i) {
       if (b.distances != nullptr) b.distances[k * n + i] = s.distances[i];
       if (b.depths != nullptr)
@@ -451,9 +488,59 @@ void write_pose_solutions(const std::vector<pnpkit::PoseSolution>& sols, std::si
     c.det = s.det;
     c.mirror_of = s.mirror_of;
     c.p3p_case = from_case(s.p3p_case);
+    c.cost = 0;
+    c.rms_px = std::numeric_limits<double>::quiet_NaN();
     for (std::size_t i = 0; i < n; ++i) {
       if (b.depths != nullptr) b.depths[k * n + i] = s.depths[i];
       if (b.distances != nullptr) b.distances[k * n + i] = s.distances[i];
+    }
+  }
+}
+
+// The depths x_i (3.2) and distances X_i = |x_i| |m_i| of each least-squares pose, from the C++
+// conversions; empty where the caller asked for neither.
+bool least_squares_arrays(const pnpkit::Result& r, const pnpkit::Normalized& normalized, std::size_t n, bool wanted,
+                          std::vector<std::vector<double>>& depths, std::vector<std::vector<double>>& distances,
+                          Failure& failure) {
+  depths.assign(r.least_squares.size(), {});
+  distances.assign(r.least_squares.size(), {});
+  if (!wanted || r.least_squares.empty()) return true;
+  if (normalized.rays.size() != n || normalized.object_points.size() != n) {
+    failure = {PNP_ERR_INTERNAL, "internal error: least-squares solutions for a problem without points and rays"};
+    return false;
+  }
+  for (std::size_t k = 0; k < depths.size(); ++k) {
+    const pnpkit::LeastSquaresSolution& s = r.least_squares[k];
+    depths[k] = pnpkit::depths_from_pose(normalized.object_points, normalized.rays, s.R, s.t);
+    distances[k] = pnpkit::distances_from_depths(normalized.rays, depths[k]);
+    if (depths[k].size() != n || distances[k].size() != n) {
+      failure = {PNP_ERR_INTERNAL, "internal error: the least-squares depths have the wrong size"};
+      return false;
+    }
+  }
+  return true;
+}
+
+// Least squares: a pose, its cost and rms; det +1, no twin, no case, no ratios.
+void write_least_squares(const std::vector<pnpkit::LeastSquaresSolution>& sols,
+                         const std::vector<std::vector<double>>& depths,
+                         const std::vector<std::vector<double>>& distances, std::size_t n, pnp_solution_buffer_t& b) {
+  for (std::size_t k = 0; k < sols.size(); ++k) {
+    const pnpkit::LeastSquaresSolution& s = sols[k];
+    pnp_solution_t& c = b.solutions[k];
+    std::memset(&c, 0, sizeof c);
+    from_mat3(s.R, c.R);
+    from_vec3(s.t, c.t);
+    from_vec3(s.center, c.center);
+    c.residual = s.residual;
+    c.det = 1;
+    c.mirror_of = -1;
+    c.p3p_case = static_cast<pnp_case_t>(0);
+    c.cost = s.cost;
+    c.rms_px = s.rms_px ? *s.rms_px : std::numeric_limits<double>::quiet_NaN();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (b.depths != nullptr) b.depths[k * n + i] = depths[k][i];
+      if (b.distances != nullptr) b.distances[k * n + i] = distances[k][i];
     }
   }
 }
@@ -463,6 +550,10 @@ pnp_status_t solve_impl(const pnp_problem_t* problem, const pnp_options_t* optio
   reset_outputs(result.distance);
   reset_outputs(result.rotation);
   reset_outputs(result.orthogonal);
+  reset_outputs(result.least_squares);
+  result.least_squares.upper_bound = -1;
+  reset_mirror_pair(result.mirror_pair);
+  from_family(std::nullopt, result.family);
 
   Failure failure{PNP_OK, {}};
   CxxProblem cxx;
@@ -470,7 +561,8 @@ pnp_status_t solve_impl(const pnp_problem_t* problem, const pnp_options_t* optio
   if (!to_problem(problem, cxx, failure) || !to_options(options, opts, failure) ||
       !check_buffer_pointer(result.distance, "distance", failure) ||
       !check_buffer_pointer(result.rotation, "rotation", failure) ||
-      !check_buffer_pointer(result.orthogonal, "orthogonal", failure))
+      !check_buffer_pointer(result.orthogonal, "orthogonal", failure) ||
+      !check_buffer_pointer(result.least_squares, "least_squares", failure))
     return report(result.message, failure);
 
   pnpkit::Normalized normalized;
@@ -483,13 +575,21 @@ pnp_status_t solve_impl(const pnp_problem_t* problem, const pnp_options_t* optio
   set_outputs(r.distance, result.distance);
   set_outputs(r.rotation, result.rotation);
   set_outputs(r.orthogonal, result.orthogonal);
+  result.least_squares.count = r.least_squares.size();
+  result.least_squares.upper_bound = -1;
+  result.least_squares.requested = r.has_least_squares ? 1 : 0;
+  from_mirror_pair(r.mirror_pair, result.mirror_pair);
+  from_family(r.family, result.family);
 
-  // Size check for all three sets before anything is written to any array.
+  // Size check for all four sets before anything is written to any array.
   std::string too_small;
   const struct {
     const char* name;
     const pnp_solution_buffer_t* buffer;
-  } sets[] = {{"distance", &result.distance}, {"rotation", &result.rotation}, {"orthogonal", &result.orthogonal}};
+  } sets[] = {{"distance", &result.distance},
+              {"rotation", &result.rotation},
+              {"orthogonal", &result.orthogonal},
+              {"least_squares", &result.least_squares}};
   for (const auto& s : sets) {
     if (s.buffer->count > s.buffer->capacity) {
       if (!too_small.empty()) too_small += "; ";
@@ -502,13 +602,16 @@ pnp_status_t solve_impl(const pnp_problem_t* problem, const pnp_options_t* optio
   const std::size_t n = problem->n;
   if (normalized.n < 0 || static_cast<std::size_t>(normalized.n) != n)
     return report(result.message, PNP_ERR_INTERNAL, "internal error: normalize changed n");
-  std::vector<std::vector<double>> depths;
+  std::vector<std::vector<double>> depths, ls_depths, ls_distances;
+  const bool ls_wanted = result.least_squares.depths != nullptr || result.least_squares.distances != nullptr;
   if (!check_sizes(r, n, failure) ||
-      !distance_depths(r, normalized, n, result.distance.depths != nullptr, depths, failure))
+      !distance_depths(r, normalized, n, result.distance.depths != nullptr, depths, failure) ||
+      !least_squares_arrays(r, normalized, n, ls_wanted, ls_depths, ls_distances, failure))
     return report(result.message, failure);
   write_distance_solutions(r.distance.solutions, depths, n, result.distance);
   write_pose_solutions(r.rotation.solutions, n, result.rotation);
   write_pose_solutions(r.orthogonal.solutions, n, result.orthogonal);
+  write_least_squares(r.least_squares, ls_depths, ls_distances, n, result.least_squares);
   result.message[0] = '\0';
   return PNP_OK;
 }
@@ -547,6 +650,121 @@ pnp_status_t rays_impl(const pnp_problem_t* problem, double* rays, std::size_t c
 pnp_status_t copy_out(const std::vector<double>& v, std::size_t n, double* out) {
   if (v.size() != n) return PNP_ERR_INTERNAL;
   for (std::size_t i = 0; i < n; ++i) out[i] = v[i];
+  return PNP_OK;
+}
+
+// A problem with object points, normalized with the default options (for the calls that take none).
+pnp_status_t normalized_with_points(const pnp_problem_t* problem, pnpkit::Normalized& out) {
+  Failure failure{PNP_OK, {}};
+  CxxProblem cxx;
+  if (!to_problem(problem, cxx, failure)) return failure.status;
+  if (cxx.distance_only) return PNP_ERR_INVALID_INPUT;
+  if (!normalize_problem(cxx, pnpkit::Options{}, out, failure)) return failure.status;
+  return PNP_OK;
+}
+
+bool all_finite(const double* v, std::size_t count) {
+  for (std::size_t i = 0; i < count; ++i)
+    if (!std::isfinite(v[i])) return false;
+  return true;
+}
+
+pnp_status_t family_pose_impl(const pnp_problem_t* problem, const pnp_family_t* family, double angle, double* R,
+                              double* t) {
+  if (problem == nullptr || family == nullptr || R == nullptr || t == nullptr) return PNP_ERR_NULL_POINTER;
+  if (family->present != 1) return PNP_ERR_INVALID_INPUT;  // not a family
+  if (!all_finite(family->line_point, 3) || !all_finite(family->line_direction, 3) ||
+      !all_finite(family->circle_center, 3) || !std::isfinite(family->circle_radius) || !std::isfinite(angle))
+    return PNP_ERR_NOT_FINITE;
+  pnpkit::Normalized normalized;
+  if (const pnp_status_t st = normalized_with_points(problem, normalized); st != PNP_OK) return st;
+  pnpkit::Family f;
+  f.line_point = to_vec3(family->line_point);
+  f.line_direction = to_vec3(family->line_direction);
+  f.circle_center = to_vec3(family->circle_center);
+  f.circle_radius = family->circle_radius;
+  const pnpkit::Pose pose = pnpkit::family_pose(normalized, f, angle);
+  if (!pose.R.allFinite() || !pose.t.allFinite()) return PNP_ERR_INVALID_INPUT;  // e.g. a zero line_direction
+  from_mat3(pose.R, R);
+  from_vec3(pose.t, t);
+  return PNP_OK;
+}
+
+pnp_status_t depth_ratio_quartics_impl(const pnp_problem_t* problem, double* coefficients, int* equations,
+                                       std::size_t capacity_rows, std::size_t* rows) {
+  if (problem == nullptr || rows == nullptr) return PNP_ERR_NULL_POINTER;
+  *rows = 0;
+  if (capacity_rows > 0 && coefficients == nullptr) return PNP_ERR_NULL_POINTER;
+  Failure failure{PNP_OK, {}};
+  CxxProblem cxx;
+  pnpkit::Normalized normalized;
+  if (!to_problem(problem, cxx, failure) || !normalize_problem(cxx, pnpkit::Options{}, normalized, failure))
+    return failure.status;
+  const pnpkit::Outcome<pnpkit::DepthRatioQuartics> q = pnpkit::depth_ratio_quartics(normalized);
+  if (!q.ok()) return to_c(q.error.status);
+  const std::size_t count = q.value.coefficients.size();
+  if (q.value.equations.size() != count) return PNP_ERR_INTERNAL;
+  *rows = count;
+  if (count > capacity_rows) return PNP_ERR_BUFFER_TOO_SMALL;
+  for (std::size_t k = 0; k < count; ++k) {
+    for (std::size_t c = 0; c < 5; ++c) coefficients[5 * k + c] = q.value.coefficients[k][c];
+    if (equations != nullptr) {
+      equations[2 * k] = q.value.equations[k].first;
+      equations[2 * k + 1] = q.value.equations[k].second;
+    }
+  }
+  return PNP_OK;
+}
+
+pnp_status_t common_depth_ratios_impl(const double* coefficients, std::size_t rows, double* roots,
+                                      std::size_t capacity, std::size_t* count) {
+  if (count == nullptr) return PNP_ERR_NULL_POINTER;
+  *count = 0;
+  if ((rows > 0 && coefficients == nullptr) || (capacity > 0 && roots == nullptr)) return PNP_ERR_NULL_POINTER;
+  std::string message;
+  if (check_count(rows, "rows", message) != PNP_OK) return PNP_ERR_INVALID_COUNT;
+  pnpkit::DepthRatioQuartics q;
+  q.coefficients.resize(rows);
+  for (std::size_t k = 0; k < rows; ++k)
+    for (std::size_t c = 0; c < 5; ++c) q.coefficients[k][c] = coefficients[5 * k + c];
+  const std::vector<double> found = pnpkit::common_depth_ratios(q);
+  *count = found.size();
+  if (found.size() > capacity) return PNP_ERR_BUFFER_TOO_SMALL;
+  for (std::size_t k = 0; k < found.size(); ++k) roots[k] = found[k];
+  return PNP_OK;
+}
+
+pnp_status_t construct_mirror_pair_impl(const pnp_problem_t* p3p, int solution, const double* lambdas,
+                                        std::size_t lambda_count, double* object_points, double* image_points,
+                                        std::size_t capacity_points, std::size_t* n_out) {
+  if (p3p == nullptr || n_out == nullptr) return PNP_ERR_NULL_POINTER;
+  *n_out = 0;
+  if (lambda_count > 0 && lambdas == nullptr) return PNP_ERR_NULL_POINTER;
+  if (capacity_points > 0 && (object_points == nullptr || image_points == nullptr)) return PNP_ERR_NULL_POINTER;
+  std::string message;
+  if (check_count(lambda_count, "lambda_count", message) != PNP_OK) return PNP_ERR_INVALID_COUNT;
+  Failure failure{PNP_OK, {}};
+  CxxProblem cxx;
+  if (!to_problem(p3p, cxx, failure)) return failure.status;
+  if (cxx.distance_only) return PNP_ERR_INVALID_INPUT;  // no object points to add to
+  const pnpkit::Outcome<pnpkit::Problem> o =
+      pnpkit::construct_mirror_pair(cxx.problem, solution, to_doubles(lambdas, lambda_count));
+  if (!o.ok()) return to_c(o.error.status);
+  const pnpkit::Problem& out = o.value;
+  const bool bearings = out.image_kind == pnpkit::ImageKind::bearings;
+  const std::size_t count = out.object_points.size();
+  if ((bearings ? out.bearings.size() : out.image_points.size()) != count) return PNP_ERR_INTERNAL;
+  *n_out = count;
+  if (count > capacity_points) return PNP_ERR_BUFFER_TOO_SMALL;
+  for (std::size_t i = 0; i < count; ++i) {
+    from_vec3(out.object_points[i], object_points + 3 * i);
+    if (bearings) {
+      from_vec3(out.bearings[i], image_points + 3 * i);
+    } else {
+      image_points[2 * i] = out.image_points[i].x();
+      image_points[2 * i + 1] = out.image_points[i].y();
+    }
+  }
   return PNP_OK;
 }
 
@@ -681,6 +899,30 @@ pnp_status_t pnp_construct_theorem3(const double triangle[9], double height, pnp
     out->geometric_count = c.geometric_count;
     out->message[0] = '\0';
     return PNP_OK;
+  });
+}
+
+pnp_status_t pnp_family_pose(const pnp_problem_t* problem, const pnp_family_t* family, double angle, double R[9],
+                             double t[3]) {
+  return guarded(nullptr, [&] { return family_pose_impl(problem, family, angle, R, t); });
+}
+
+pnp_status_t pnp_depth_ratio_quartics(const pnp_problem_t* problem, double* coefficients, int* equations,
+                                      size_t capacity_rows, size_t* rows) {
+  return guarded(nullptr, [&] { return depth_ratio_quartics_impl(problem, coefficients, equations, capacity_rows, rows); });
+}
+
+pnp_status_t pnp_common_depth_ratios(const double* coefficients, size_t rows, double* roots, size_t capacity,
+                                     size_t* count) {
+  return guarded(nullptr, [&] { return common_depth_ratios_impl(coefficients, rows, roots, capacity, count); });
+}
+
+pnp_status_t pnp_construct_mirror_pair(const pnp_problem_t* p3p, int solution, const double* lambdas,
+                                       size_t lambda_count, double* object_points, double* image_points,
+                                       size_t capacity_points, size_t* n_out) {
+  return guarded(nullptr, [&] {
+    return construct_mirror_pair_impl(p3p, solution, lambdas, lambda_count, object_points, image_points,
+                                      capacity_points, n_out);
   });
 }
 

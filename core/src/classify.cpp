@@ -1,6 +1,10 @@
 #include "classify.hpp"
 
+#include <Eigen/SVD>
+
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "geometry.hpp"
@@ -45,7 +49,65 @@ double collinearity_from_distances(const Eigen::MatrixXd& d) {
   return sixteen_area2 < 0 ? -s : s;
 }
 
+// A near-degeneracy: record its condition number; past 1 / sqrt(eps) half the digits are gone.
+void note_condition(Configuration& c, double condition, const char* what) {
+  c.condition_number = std::max(c.condition_number, condition);
+  if (condition > 1 / std::sqrt(std::numeric_limits<double>::epsilon()) && !c.ill_conditioned) {
+    c.ill_conditioned = true;
+    c.notes.push_back(std::string("The control points are ") + what + " (condition number " +
+                      std::to_string(condition) + "): the solutions are ill-conditioned, and about half their digits are lost.");
+  }
+}
+
+// n >= 4 points: collinear, coplanar or general, each decided to within tolerance as a ratio of
+// the out-of-line or out-of-plane spread to the points' extent.
+void classify_points(const Normalized& p, double tol, Configuration& c) {
+  const int n = p.n;
+  const auto& M = p.object_points;
+  Eigen::MatrixXd centred(n, 3);
+  Vec3 mean = Vec3::Zero();
+  for (const Vec3& m : M) mean += m / n;
+  for (int i = 0; i < n; ++i) centred.row(i) = (M[i] - mean).transpose();
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(centred);
+  const Vec3 sv = svd.singularValues();
+  const double line_spread = sv[1] / sv[0], plane_spread = sv[2] / sv[0];
+  if (line_spread <= tol) {
+    c.points = PointConfiguration::collinear;
+    c.notes.push_back(
+        "The control points are collinear: the distances X_i are determined, but the pose turns freely about the "
+        "line, and the optical centres fill a circle around it (Theorem 6).");
+    return;
+  }
+  note_condition(c, 1 / line_spread, "nearly collinear");
+  if (plane_spread <= tol) {
+    c.points = PointConfiguration::coplanar;
+    c.notes.push_back(
+        "The control points are coplanar: the pose is solved linearly and is unique under Def 2, and its reflection "
+        "across the plane is a solution under Def 3 (Theorem 5). The paper's bounds for n >= 4 assume no four "
+        "points coplanar.");
+    if (const auto triple = detail::collinear_triple(p, tol))
+      c.notes.push_back("Control points " + label((*triple)[0]) + ", " + label((*triple)[1]) + " and " +
+                        label((*triple)[2]) + " are collinear; Theorem 5 assumes no three of the coplanar points are.");
+    return;
+  }
+  note_condition(c, 1 / plane_spread, "nearly coplanar");
+}
+
 }  // namespace
+
+namespace detail {
+
+std::optional<std::array<int, 3>> collinear_triple(const Normalized& p, double tolerance) {
+  if (p.n > kMaxCollinearTripleCheck) return std::nullopt;
+  for (int i = 0; i < p.n; ++i)
+    for (int j = i + 1; j < p.n; ++j)
+      for (int k = j + 1; k < p.n; ++k)
+        if (geometry::collinearity(p.object_points[i], p.object_points[j], p.object_points[k]) <= tolerance)
+          return std::array<int, 3>{i, j, k};
+  return std::nullopt;
+}
+
+}  // namespace detail
 
 Configuration classify(const Normalized& p, const Options& options) {
   const double tol = options.tolerance;
@@ -57,10 +119,13 @@ Configuration classify(const Normalized& p, const Options& options) {
     c.points = PointConfiguration::coincident;
     c.notes.push_back("Control points " + label(pair->first) + " and " + label(pair->second) +
                       " coincide: they give one constraint where the problem needs two.");
+  } else if (p.has_points && p.n >= 4) {
+    classify_points(p, tol, c);
   } else {
     const double measure = p.has_points
                                ? geometry::collinearity(p.object_points[0], p.object_points[1], p.object_points[2])
                                : collinearity_from_distances(p.distances);
+    if (measure > tol) note_condition(c, 1 / measure, "nearly collinear");
     if (measure < -tol) {
       c.notes.push_back("The distances d12, d13, d23 violate the triangle inequality: no three points have them.");
     } else if (std::abs(measure) <= tol) {

@@ -2,6 +2,7 @@
 #ifndef PNPKIT_CLASSIFY_HPP
 #define PNPKIT_CLASSIFY_HPP
 
+#include <array>
 #include <optional>
 #include <utility>
 
@@ -13,6 +14,11 @@ namespace pnpkit::detail {
 std::optional<std::pair<int, int>> coincident_points(const Normalized& p, double tolerance);
 // The first pair of rays that coincide or are antipodal (sin theta_ij within tolerance).
 std::optional<std::pair<int, int>> coincident_rays(const Normalized& p, double tolerance);
+
+// Up to this many points, collinear_triple looks at every triple (n^3 / 6 of them).
+inline constexpr int kMaxCollinearTripleCheck = 60;
+// The first three control points that are collinear within tolerance (nullopt past the limit).
+std::optional<std::array<int, 3>> collinear_triple(const Normalized& p, double tolerance);
 
 }  // namespace pnpkit::detail
 

@@ -1,1 +1,428 @@
-// (being written)
+// The depth-ratio system (CN1) of Section 5.2: the paper's second route for n >= 4.
+//
+// With y_i = x_i / x_1 and u = y2 m2 - m1, every equation of (CN1) involves the rays only through
+// their dot products g_ab = m_a . m_b, so the quartics are built from the Gram matrix of the rays:
+//   |u|^2   = g22 y2^2 - 2 g12 y2 + g11          (U, quadratic)
+//   m1.u    = g12 y2 - g11
+//   m_i.u   = g2i y2 - g1i                        (S_i, linear)
+//   N_i     = A_i |u|^2 + m1.u,  A_i = (d12^2 + d1i^2 - d2i^2) / (2 d12^2)       (C1) with M3 -> M_i
+//   y_i     = N_i / S_i
+// Single i (3 <= i <= n, 1-based), from |y_i m_i - m1|^2 = k_i |u|^2, k_i = d1i^2 / d12^2, times S_i^2:
+//   N_i^2 g_ii - 2 N_i S_i g1i + S_i^2 g11 - k_i U S_i^2 = 0
+// Pair i < j, from (y_i m_i - m1).(y_j m_j - m1) = B_ij |u|^2 (the corrected (5.4)),
+// B_ij = (d1i^2 + d1j^2 - dij^2) / (2 d12^2), times S_i S_j:
+//   N_i N_j g_ij - N_i S_j g1i - N_j S_i g1j + S_i S_j g11 - B_ij U S_i S_j = 0
+// Each is a polynomial of degree <= 4 in y2.
+//
+// The common roots (Quan and Lan's linear method). Every common root r makes the Vandermonde
+// vector v(r) = (1, r, ..., r^4) a null vector of the stacked m x 5 coefficient matrix C. But C
+// has a second null vector for every n >= 4, which is not a Vandermonde vector: its rank is 3,
+// not 4, however many rows it has. The reason: at a root y_c of |u|^2 (complex, u isotropic),
+// N_i = m1.u and (m_i.u)(y_i m_i - m1) = (m1.u) m_i - (m_i.u) m1 = u x (m_i x m1), so every row
+// of (CN1) takes the value
+//   p(y_c) = (u x a_i).(u x a_j) = |u|^2 a_i.a_j - (u.a_i)(u.a_j) = -y_c^2 [m2 m_i m1] [m2 m_j m1]
+// (a_i = m_i x m1, and u.a_i = y_c [m2, m_i, m1]), minus B_ij |u|^2 (...) = 0. So p(y_c) / y_c^2
+// is real for every row: one real linear condition Im(p(y_c) / y_c^2) = 0 shared by all the
+// rows, a phantom null vector. (Measured: sigma_4 / sigma_1 ~ 1e-16 for n = 4, 5, 8.)
+// So C is extended to the Macaulay matrix of degree D: the rows y^s p_i(y), s = 0..D-4, in the
+// columns 1, y, ..., y^D. The phantom does not survive the shift (Im(p(y_c) / y_c) is not 0),
+// and the null space is spanned by the v_D(r) of the common roots (with derivatives for
+// multiple ones) once D reaches the degree of regularity, which is at most 8 for polynomials of
+// degree 4. The nullity can only decrease with D and stops decreasing exactly there, so D runs
+// from 4 upwards until the nullity repeats, and the smallest such D is used: D = 5 for (CN1) in
+// general position (nullity 2, 1, 1 at D = 4, 5, 6), for every n >= 4.
+//
+// The roots from the null space N (a basis, (D+1) x k): rows 1..D of N equal rows 0..D-1 of N
+// times a k x k matrix T whose eigenvalues are the roots (the shift structure of Vandermonde
+// vectors). The code solves the equivalent k x k pencil (Q^T N1) - lambda (Q^T N0), Q the leading
+// k left singular vectors of [N0 N1], by the QZ algorithm, which also handles a root at infinity
+// (N0 singular) by giving it beta = 0. For k = 1 this is y = (N0 . N1) / |N0|^2, the least-squares
+// form of N[1] / N[0] that also checks the higher powers.
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <complex>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "pnpkit/pnpkit.hpp"
+
+namespace pnpkit {
+
+namespace {
+
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+
+// Coefficient errors of a normalized row, relative to its largest coefficient, that the rank
+// decision allows. Each coefficient is a sum of a few dozen rounded products, so its error is
+// ~10 eps relative to the largest term in the sum; but the rows have unit max-abs, and a row
+// whose terms cancel has errors larger by the cancellation factor. That happens for an equation
+// that is nearly an identity: M_i close to M2 seen along a ray close to m2 (or close to M1 along
+// m1) makes row (i, i) nearly |u|^2 = |u|^2. Measured on 20000 random n = 8 problems: median
+// 10-100 eps, worst 1e5 eps (one problem, M5 0.1 from M2 with 0.011 rad between the rays), and
+// the largest rounding-level singular value reached 2.7 sqrt(rows cols) 1e3 eps. Hence 1e4 eps:
+// with it no common root was lost on 120000 random problems (n = 4, 5, 8, images and bearings),
+// while the smallest true singular value seen stayed above 70 times the threshold.
+constexpr double kRowError = 1e4 * kEps;
+
+// Polynomial products, ascending coefficients.
+template <size_t P, size_t Q>
+std::array<double, P + Q - 1> mul(const std::array<double, P>& p, const std::array<double, Q>& q) {
+  std::array<double, P + Q - 1> out{};
+  for (size_t a = 0; a < P; ++a)
+    for (size_t b = 0; b < Q; ++b) out[a + b] += p[a] * q[b];
+  return out;
+}
+
+// out += f * p, p of degree <= 4.
+template <size_t P>
+void add_scaled(std::array<double, 5>& out, double f, const std::array<double, P>& p) {
+  static_assert(P <= 5, "degree at most 4");
+  for (size_t a = 0; a < P; ++a) out[a] += f * p[a];
+}
+
+// Divides a row by its largest coefficient in absolute value; an all-zero row stays zero.
+void normalize_row(std::array<double, 5>& row) {
+  double big = 0;
+  for (double c : row) big = std::max(big, std::abs(c));
+  if (big > 0)
+    for (double& c : row) c /= big;
+}
+
+// The singular values and right singular vectors of a small matrix, with the numerical nullity
+// at threshold tau. Rows fewer than columns count as zero singular values.
+struct NullSpace {
+  int nullity = 0;
+  Eigen::MatrixXd basis;   // (cols x nullity), orthonormal
+  double largest = 0;      // sigma_max
+  double smallest_kept = 0;  // the smallest singular value above the threshold
+  double largest_null = 0;   // the largest singular value at or below it (0 if none measured)
+};
+
+NullSpace null_space(const Eigen::MatrixXd& M, double tau) {
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(M, Eigen::ComputeFullV);
+  const Eigen::VectorXd& s = svd.singularValues();
+  const int cols = static_cast<int>(M.cols());
+  NullSpace out;
+  out.largest = s.size() > 0 ? s[0] : 0;
+  int rank = 0;
+  for (int a = 0; a < s.size(); ++a) {
+    if (s[a] > tau) {
+      ++rank;
+      out.smallest_kept = s[a];
+    } else {
+      out.largest_null = std::max(out.largest_null, s[a]);
+    }
+  }
+  out.nullity = cols - rank;
+  out.basis = svd.matrixV().rightCols(out.nullity);
+  return out;
+}
+
+// Rows y^s p_i(y), s = 0..D-4, in the columns 1, y, ..., y^D.
+Eigen::MatrixXd macaulay(const std::vector<std::array<double, 5>>& rows, int D) {
+  const int shifts = D - 3;
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(rows.size()) * shifts, D + 1);
+  Eigen::Index r = 0;
+  for (int s = 0; s < shifts; ++s)
+    for (const auto& p : rows) {
+      for (int a = 0; a < 5; ++a) M(r, s + a) = p[a];
+      ++r;
+    }
+  return M;
+}
+
+double sum_of_squares(const std::vector<std::array<double, 5>>& rows, double y, double* gradient_term,
+                      double* curvature_term) {
+  double f = 0, g = 0, h = 0;
+  for (const auto& p : rows) {
+    const double v = (((p[4] * y + p[3]) * y + p[2]) * y + p[1]) * y + p[0];
+    const double d = ((4 * p[4] * y + 3 * p[3]) * y + 2 * p[2]) * y + p[1];
+    f += v * v;
+    g += v * d;
+    h += d * d;
+  }
+  if (gradient_term) *gradient_term = g;
+  if (curvature_term) *curvature_term = h;
+  return f;
+}
+
+// Gauss-Newton on sum_i p_i(y)^2, kept only while it lowers the sum and stays within `reach`
+// of the starting value, so it cannot wander to another root.
+double polish(const std::vector<std::array<double, 5>>& rows, double y, double reach) {
+  const double start = y;
+  double g = 0, h = 0;
+  double f = sum_of_squares(rows, y, &g, &h);
+  for (int it = 0; it < 4 && f > 0 && h > 0; ++it) {
+    const double next = y - g / h;
+    if (!(std::abs(next - start) <= reach)) break;
+    double g2 = 0, h2 = 0;
+    const double f2 = sum_of_squares(rows, next, &g2, &h2);
+    if (!(f2 < f)) break;
+    y = next;
+    f = f2;
+    g = g2;
+    h = h2;
+  }
+  return y;
+}
+
+}  // namespace
+
+Outcome<DepthRatioQuartics> depth_ratio_quartics(const Normalized& problem) {
+  using O = Outcome<DepthRatioQuartics>;
+  const int n = problem.n;
+  if (n < 4)
+    return O::failure(Status::invalid_count,
+                      "the depth-ratio system (CN1) needs n >= 4 points; got " + std::to_string(n) +
+                          " (for n = 3 the system is the single P3P quartic of Section 5.1)");
+  if (problem.distances.rows() != n || problem.distances.cols() != n)
+    return O::failure(Status::invalid_input, "distances must be " + std::to_string(n) + " x " + std::to_string(n));
+
+  // The Gram matrix of the rays. With points, the user's rays (last coordinate 1 for images,
+  // bearings as given): the quartics are then in y2 = x2 / x1 for those rays. A DistanceProblem
+  // has no rays, only the angles between them; the Gram matrix of unit rays is the matrix of
+  // cosines, and the quartics are in y2 = X2 / X1 (the ratio of distances).
+  Eigen::MatrixXd g(n, n);
+  if (static_cast<int>(problem.rays.size()) == n) {
+    for (int a = 0; a < n; ++a)
+      for (int b = 0; b < n; ++b) g(a, b) = problem.rays[a].dot(problem.rays[b]);
+  } else if (problem.rays.empty() && problem.cosines.rows() == n && problem.cosines.cols() == n) {
+    g = problem.cosines;
+  } else {
+    return O::failure(Status::invalid_input, "the problem has neither " + std::to_string(n) +
+                                                 " rays nor an n x n matrix of ray cosines");
+  }
+  if (!g.allFinite() || !problem.distances.allFinite())
+    return O::failure(Status::not_finite, "the rays or the distances are not finite");
+  const Eigen::MatrixXd& d = problem.distances;
+  const double d12s = d(0, 1) * d(0, 1);
+  if (!(d12s > 0)) return O::failure(Status::coincident_points, "M1 and M2 coincide (d12 = 0): y2 is undefined");
+
+  const std::array<double, 3> U{g(0, 0), -2 * g(0, 1), g(1, 1)};  // |u|^2
+  const std::array<double, 2> m1u{-g(0, 0), g(0, 1)};            // m1.u
+  std::vector<double> A(n, 0.0);
+  std::vector<std::array<double, 3>> N(n);
+  std::vector<std::array<double, 2>> S(n);
+  for (int i = 2; i < n; ++i) {
+    A[i] = (d12s + d(0, i) * d(0, i) - d(1, i) * d(1, i)) / (2 * d12s);
+    N[i] = {A[i] * U[0] + m1u[0], A[i] * U[1] + m1u[1], A[i] * U[2]};
+    S[i] = {-g(0, i), g(1, i)};
+  }
+
+  // The left-hand sides (m_i.u)(m_j.u) (y_i m_i - m1).(y_j m_j - m1) = P_i . P_j, with the vector
+  // polynomials P_i = N_i m_i - (m_i.u) m1 (quadratic). With rays, P_i is formed as a vector,
+  //   P_i = A_i |u|^2 m_i + u x a_i,  a_i = m_i x m1,  u x a_i = y2 (m2 x a_i) - m1 x a_i,
+  // (from (m1.u) m_i - (m_i.u) m1 = u x (m_i x m1)): the Gram form
+  // N_i N_j g_ij - N_i S_j g1i - N_j S_i g1j + S_i S_j g11 is the same polynomial, but its terms
+  // cancel when the rays are close, and the vector form keeps those digits (it cut the largest
+  // rounding-level singular value of the stacked rows by 5-30x in the samples measured). Without
+  // rays (a DistanceProblem) only the Gram form is available.
+  const bool vectors = !problem.rays.empty();
+  std::vector<std::array<Vec3, 3>> P(n);
+  if (vectors) {
+    const Vec3& m1 = problem.rays[0];
+    const Vec3& m2 = problem.rays[1];
+    for (int i = 2; i < n; ++i) {
+      const Vec3& mi = problem.rays[i];
+      const Vec3 a = mi.cross(m1);
+      P[i] = {A[i] * U[0] * mi - m1.cross(a), A[i] * U[1] * mi + m2.cross(a), A[i] * U[2] * mi};
+    }
+  }
+  const auto left_side = [&](int i, int j) {
+    std::array<double, 5> row{};
+    if (vectors) {
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) row[a + b] += P[i][a].dot(P[j][b]);
+    } else {
+      add_scaled(row, g(i, j), mul(N[i], N[j]));
+      add_scaled(row, -g(0, i), mul(N[i], S[j]));
+      add_scaled(row, -g(0, j), mul(N[j], S[i]));
+      add_scaled(row, g(0, 0), mul(S[i], S[j]));
+    }
+    return row;
+  };
+
+  DepthRatioQuartics out;
+  const int rows = (n - 1) * (n - 2) / 2;
+  out.coefficients.reserve(rows);
+  out.equations.reserve(rows);
+  // Singles: P_i . P_i - k_i |u|^2 (m_i.u)^2, k_i = d1i^2 / d12^2.
+  for (int i = 2; i < n; ++i) {
+    std::array<double, 5> row = left_side(i, i);
+    add_scaled(row, -d(0, i) * d(0, i) / d12s, mul(U, mul(S[i], S[i])));
+    normalize_row(row);
+    out.coefficients.push_back(row);
+    out.equations.emplace_back(i, i);
+  }
+  // Pairs: P_i . P_j - B_ij |u|^2 (m_i.u)(m_j.u), B_ij = (d1i^2 + d1j^2 - dij^2) / (2 d12^2).
+  for (int i = 2; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      std::array<double, 5> row = left_side(i, j);
+      add_scaled(row, -(d(0, i) * d(0, i) + d(0, j) * d(0, j) - d(i, j) * d(i, j)) / (2 * d12s),
+                 mul(U, mul(S[i], S[j])));
+      normalize_row(row);
+      out.coefficients.push_back(row);
+      out.equations.emplace_back(i, j);
+    }
+  for (const auto& row : out.coefficients)
+    for (double c : row)
+      if (!std::isfinite(c)) return O::failure(Status::not_finite, "the quartic coefficients overflow");
+  return O{out, {}};
+}
+
+std::vector<double> common_depth_ratios(const DepthRatioQuartics& quartics) {
+  // Rows that are identically zero say nothing (every y satisfies them); drop them. With no row
+  // left every y2 is a root: a degenerate system, reported as no roots.
+  std::vector<std::array<double, 5>> rows;
+  for (const auto& r : quartics.coefficients) {
+    bool finite = true, nonzero = false;
+    for (double c : r) {
+      finite = finite && std::isfinite(c);
+      nonzero = nonzero || c != 0;
+    }
+    if (!finite) return {};
+    if (nonzero) rows.push_back(r);
+  }
+  if (rows.empty()) return {};
+
+  // Change the unknown to y = c + s z, so that the roots z are of order 1 and spread around 0.
+  // The centre c is the median over the rows of the mean of each row's roots, -c3 / (4 c4). For
+  // a small, distant object every depth ratio is close to |m1| / |m2| and so are the roots of
+  // every row; in powers of y, the Vandermonde vectors of such roots are all nearly (1, 1, ...)
+  // and the null space loses the digits that tell them apart, in powers of y - c it does not.
+  // (The digits already lost in the coefficients in y stay lost; see the header.) The scale s,
+  // a power of 2, is the median over the rows of (|b0| / |b4|)^(1/4) for the shifted
+  // coefficients b: the geometric mean of each row's |z|. Depth ratios of 100 or 0.01 would
+  // otherwise spread the Vandermonde vectors over 8 to 16 orders of magnitude.
+  const auto median = [](std::vector<double> v, double fallback) {
+    if (v.empty()) return fallback;
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  std::vector<double> means;
+  for (const auto& r : rows)
+    if (std::abs(r[4]) > kRowError && std::isfinite(r[3] / r[4])) means.push_back(-r[3] / (4 * r[4]));
+  const double c = median(means, 0.0);
+  // Taylor shift: b_k = sum_{j >= k} binom(j, k) c^(j - k) r_j (repeated synthetic division),
+  // and the same sums of absolute values: the bound on the errors of b_k that the errors of the
+  // rows (kRowError times their max-abs, 1) carry into it.
+  std::vector<std::array<double, 5>> scaled = rows, bound(rows.size());
+  for (size_t i = 0; i < rows.size(); ++i) {
+    auto& b = scaled[i];
+    auto& e = bound[i];
+    for (int j = 0; j < 5; ++j) e[j] = 1;
+    for (int k = 0; k < 4; ++k)
+      for (int j = 3; j >= k; --j) {
+        b[j] += c * b[j + 1];
+        e[j] += std::abs(c) * e[j + 1];
+      }
+  }
+  std::vector<double> logs;
+  for (const auto& r : scaled) {
+    if (r[4] == 0) continue;
+    double fujiwara = 0;  // every root has |z| <= 2 max_k |b_k / b_4|^(1 / (4 - k))
+    for (int k = 0; k < 4; ++k) fujiwara = std::max(fujiwara, std::pow(std::abs(r[k] / r[4]), 1.0 / (4 - k)));
+    if (fujiwara > 0 && std::isfinite(fujiwara)) logs.push_back(std::log2(fujiwara));
+  }
+  const double s = std::ldexp(1.0, static_cast<int>(std::lround(median(logs, 0.0))));
+  // Each row is scaled to unit max-abs again. Its coefficients are then known to kRowError times
+  // its amplification alpha = max_k e_k s^k / max_k |b_k| s^k >= 1 (alpha = 1 unshifted): a row
+  // whose shifted coefficients are small beside the ones they came from has lost digits to the
+  // representation in powers of y, and the rank threshold counts them lost.
+  double alpha2 = 0;  // sum over the rows of alpha^2
+  for (size_t i = 0; i < rows.size(); ++i) {
+    double p = 1, big = 0, err = 0;
+    for (int k = 0; k < 5; ++k) {
+      scaled[i][k] *= p;
+      big = std::max(big, std::abs(scaled[i][k]));
+      err = std::max(err, bound[i][k] * p);
+      p *= s;
+    }
+    if (!(big > 0)) return {};  // a row that vanishes after the change of variable: no digits left
+    for (double& a : scaled[i]) a /= big;
+    alpha2 += (err / big) * (err / big);
+  }
+
+  // The degree of the Macaulay matrix: the smallest D from which the nullity stops decreasing.
+  int D = 4;
+  // Perturbation of the exact Macaulay matrix: row i of each of its D - 3 shifted copies has
+  // errors <= kRowError alpha_i in each of its D + 1 entries, so |E|_2 <= |E|_F <=
+  // kRowError sqrt((D - 3)(D + 1) sum alpha_i^2) (= kRowError sqrt(rows cols) unshifted). A
+  // singular value that small is indistinguishable from zero.
+  const auto tau = [&](int degree) { return kRowError * std::sqrt((degree - 3) * (degree + 1) * alpha2); };
+  NullSpace ns = null_space(macaulay(scaled, D), tau(D));
+  if (ns.nullity == 0) return {};
+  for (int next = 5; next <= 8; ++next) {
+    NullSpace nn = null_space(macaulay(scaled, next), tau(next));
+    if (nn.nullity == 0) return {};
+    if (nn.nullity == ns.nullity) break;
+    D = next;
+    ns = std::move(nn);
+  }
+
+  // The relative error of the computed null space: sin of its angle to the exact one is at most
+  // about sigma_null / sigma_kept (Wedin), floored at eps.
+  const double delta =
+      std::max(kEps, ns.smallest_kept > 0 ? ns.largest_null / ns.smallest_kept : 0.0);
+
+  std::vector<double> roots;
+  for (int k = ns.nullity; k >= 1; --k) {
+    const Eigen::MatrixXd Nb = ns.basis.rightCols(k);  // the k directions of smallest singular value
+    const Eigen::MatrixXd N0 = Nb.topRows(D), N1 = Nb.bottomRows(D);
+    Eigen::MatrixXd stacked(D, 2 * k);
+    stacked << N0, N1;
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(stacked, Eigen::ComputeFullU);
+    const Eigen::VectorXd& sv = svd.singularValues();
+    // Shift consistency: for Vandermonde (or confluent Vandermonde) columns, N0 and N1 span the
+    // same k-dimensional space, so the (k+1)-th singular value of [N0 N1] is at the level of the
+    // null space's error. If not, the nullity was overestimated (a non-Vandermonde direction was
+    // counted as null); drop the least null direction and retry.
+    const double rho = sv.size() > k ? sv[k] / sv[0] : 0.0;
+    if (rho > std::sqrt(std::max(delta, kEps)) && k > 1) continue;
+    if (rho > std::sqrt(std::max(delta, kEps))) return {};
+    const double err = std::max({delta, rho, kEps});
+    const Eigen::MatrixXd Q = svd.matrixU().leftCols(k);
+    const Eigen::MatrixXd A = Q.transpose() * N1, B = Q.transpose() * N0;
+    Eigen::GeneralizedEigenSolver<Eigen::MatrixXd> ges(A, B, false);
+    if (ges.info() != Eigen::Success) return {};
+    const auto alphas = ges.alphas();
+    const Eigen::VectorXd betas = ges.betas();
+    // A real root's eigenvalue has its error ~ err times its condition number; a double root's
+    // ~ sqrt(c err), c the condition of the Jordan basis, and it may come out as a complex pair
+    // (Wilkinson). So an eigenvalue counts as real when its imaginary part is within
+    // 100 sqrt(err) of its magnitude (c up to 1e4; 1.5e-6 at err = eps), and a pair that passes
+    // is one root (its real part, reported once). Measured: 2e-8 for exact double roots.
+    const double real_tol = 100 * std::sqrt(err);
+    for (Eigen::Index a = 0; a < alphas.size(); ++a) {
+      const double beta = betas[a];
+      const std::complex<double> alpha = alphas[a];
+      if (!(std::abs(beta) > kEps * std::abs(alpha))) continue;  // a root at infinity
+      const std::complex<double> lambda = alpha / beta;
+      if (!std::isfinite(lambda.real()) || !std::isfinite(lambda.imag())) continue;
+      if (lambda.imag() < 0) continue;  // the conjugate of a pair: its partner speaks for both
+      if (lambda.imag() > real_tol * std::max(1.0, std::abs(lambda))) continue;
+      roots.push_back(lambda.real());
+    }
+    std::sort(roots.begin(), roots.end());
+    // Distinct roots closer than sqrt(err) cannot be told apart; merge them.
+    std::vector<double> merged;
+    for (double r : roots) {
+      if (!merged.empty() && std::abs(r - merged.back()) <= real_tol * std::max({1.0, std::abs(r), std::abs(merged.back())}))
+        continue;
+      merged.push_back(r);
+    }
+    // Polish each root on the original rows (Gauss-Newton on the sum of squares), only where it
+    // lowers the residual and stays near the eigenvalue.
+    for (double& r : merged) r = polish(rows, c + s * r, 8 * real_tol * s * std::max(1.0, std::abs(r)));
+    std::sort(merged.begin(), merged.end());
+    return merged;
+  }
+  return {};
+}
+
+}  // namespace pnpkit

@@ -1,6 +1,7 @@
 #include "polish_depths.hpp"
 
 #include <Eigen/LU>
+#include <Eigen/SVD>
 
 #include <algorithm>
 #include <cmath>
@@ -49,6 +50,12 @@ TripleData triple_from_cosines(double c12, double c13, double c23, double d12, d
 double relative_residual(const TripleData& q, const Eigen::Vector3d& X) {
   const Eigen::Vector3d r = equations(q, X);
   return std::max({std::abs(r[0]) / (q.d12 * q.d12), std::abs(r[1]) / (q.d13 * q.d13), std::abs(r[2]) / (q.d23 * q.d23)});
+}
+
+double condition_number(const TripleData& q, const Eigen::Vector3d& X) {
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(jacobian(q, X));
+  const Eigen::Vector3d sv = svd.singularValues();
+  return sv[2] > 0 ? sv[0] / sv[2] : std::numeric_limits<double>::infinity();
 }
 
 Polished polish_distances(const TripleData& q, Eigen::Vector3d X, int max_iterations) {

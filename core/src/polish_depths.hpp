@@ -32,6 +32,10 @@ TripleData triple_from_cosines(double c12, double c13, double c23, double d12, d
 // Largest relative violation of (2.1): max |f_ij| / d_ij^2.
 double relative_residual(const TripleData& data, const Eigen::Vector3d& X);
 
+// The condition number of (2.1)'s Jacobian at X: 1 is perfect; it is infinite on the danger
+// cylinder, where two solutions merge.
+double condition_number(const TripleData& data, const Eigen::Vector3d& X);
+
 struct Polished {
   Eigen::Vector3d X;      // the iterate with the smallest residual
   double residual;        // its relative_residual

@@ -61,6 +61,7 @@ PNP_API const char* pnp_version(void);
 #define PNP_MAX_SOLUTIONS 8         /* most solutions of any one definition (P3P under Def 3) */
 #define PNP_MESSAGE_CAPACITY 256    /* size of pnp_result_t.message, including the NUL */
 #define PNP_MAX_NOTES 8             /* most entries of pnp_configuration_t.notes */
+#define PNP_MAX_DEPTH_RATIOS 4      /* most roots pnp_common_depth_ratios gives (a quartic has 4) */
 
 /* ---- The problem ---- */
 typedef enum pnp_image_kind_t {
@@ -123,6 +124,13 @@ typedef struct pnp_configuration_t {
   pnp_ray_configuration_t rays;
   size_t note_count;                             /* at most PNP_MAX_NOTES */
   char notes[PNP_MAX_NOTES][PNP_MESSAGE_CAPACITY]; /* failed preconditions, in words */
+  int ill_conditioned;       /* 1 for near-degenerate input (almost collinear, almost coplanar, near the
+                                danger cylinder): the answer is less precise, or the class is close to
+                                another one; 0 otherwise */
+  double condition_number;   /* the largest condition number met on the route (1 is perfect); 0 where
+                                none was computed */
+  size_t triple[3];          /* n >= 4: the three points (0-based) whose P3P solutions were the
+                                candidates, and whose case p3p_case is; {0, 1, 2} for n = 3 */
 } pnp_configuration_t;
 
 typedef struct pnp_solution_t {
@@ -133,12 +141,20 @@ typedef struct pnp_solution_t {
   double residual;      /* poses: largest ray angle (rad); Def 1: largest relative violation of (2.1) */
   int det;              /* +1 or -1; 0 for Def 1 solutions */
   int mirror_of;        /* index of the twin in the same set, -1 if none */
-  pnp_case_t p3p_case;
+  pnp_case_t p3p_case;  /* 0 for least-squares solutions */
+  double cost;          /* least squares: the minimized sum of squared reprojection errors;
+                           0 for the exact solutions (Def 1, 2 and 3) */
+  double rms_px;        /* least squares: root mean square reprojection error in pixels, NaN without
+                           intrinsics (PNP_IMAGE_PIXELS); NaN for the exact solutions */
 } pnp_solution_t;
 
 /* One definition's solutions. The caller fills the inputs; the call fills the outputs.
  * When count > capacity the call returns PNP_ERR_BUFFER_TOO_SMALL, count says how many are
- * needed, and nothing is written to the arrays. A capacity of 0 with NULL arrays is a size query. */
+ * needed, and nothing is written to the arrays. A capacity of 0 with NULL arrays is a size query.
+ * The depth and distance arrays hold n doubles per solution, n the problem's number of points.
+ * The same buffer carries the least-squares solutions (pnp_result_t.least_squares): there R, t,
+ * center, residual, cost and rms_px are set, det is +1, mirror_of -1, p3p_case 0 and y2 = y3 = 0;
+ * depths and distances are those of the pose, x_i from (3.2) and X_i = |x_i| |m_i|. */
 typedef struct pnp_solution_buffer_t {
   pnp_solution_t* solutions;  /* in: capacity entries, or NULL when capacity is 0 */
   double* depths;             /* in, optional (NULL): capacity * n doubles, x_i of solution k at k*n */
@@ -149,21 +165,56 @@ typedef struct pnp_solution_buffer_t {
   int requested;              /* out: 1 if this definition was asked for */
 } pnp_solution_buffer_t;
 
+/* Result 3 (Section 4): a rotation solution and its reflection across M1M2M3 that both fit every
+ * point. The paper proves O, O' and M_4..M_n are then collinear and the images m_4..m_n coincide,
+ * and for n >= 5 the pair is the only solution. */
+typedef struct pnp_mirror_pair_t {
+  int present;            /* 1 when the result has such a pair (n >= 4); then the fields below are set */
+  int orthogonal[2];      /* indices in the orthogonal set (det +1 first); -1 when absent */
+  int rotation;           /* index of the det +1 one in the rotation set; -1 when absent */
+  double line_distance;   /* largest distance of M_4..M_n from the line OO', over |OO'| */
+  double image_spread;    /* largest angle (rad) between the rays m_4..m_n */
+  int only_solutions;     /* 1 when the pair is the whole orthogonal set */
+} pnp_mirror_pair_t;
+
+/* Theorem 6: for collinear points the optical centres fill a circle around the line, in the plane
+ * through circle_center orthogonal to line_direction. The rotation and orthogonal sets are then
+ * infinite (upper_bound -1, count 0); the distances X_i, the same for every member, are the one
+ * solution in result.distance. pnp_family_pose gives a member. */
+typedef struct pnp_family_t {
+  int present;               /* 1 for collinear points; then the fields below are set */
+  double line_point[3];      /* a point of the line of control points */
+  double line_direction[3];  /* unit */
+  double circle_center[3];
+  double circle_radius;
+} pnp_family_t;
+
 typedef struct pnp_result_t {
   pnp_configuration_t configuration;
   pnp_solution_buffer_t distance;    /* Def 1 */
   pnp_solution_buffer_t rotation;    /* Def 2 */
   pnp_solution_buffer_t orthogonal;  /* Def 3 */
   char message[PNP_MESSAGE_CAPACITY]; /* on error: what is wrong and where; "" on success */
+  /* n >= 4 with object points: the local minima of the reprojection error, best first (refined
+   * from every candidate). requested is 1 when the result has this set (even if it is empty, as
+   * for collinear points, whose minima form the family's circle); upper_bound is always -1. */
+  pnp_solution_buffer_t least_squares;
+  pnp_mirror_pair_t mirror_pair;     /* Result 3's pair, present or not */
+  pnp_family_t family;               /* Theorem 6's family, present or not */
 } pnp_result_t;
 
-/* Every solution under each requested definition (P3P: n = 3).
+/* Every solution under each requested definition, for n >= 3 (Sections 3 to 6; a distance
+ * problem, PNP_IMAGE_NONE, for n = 3 only).
  * problem, result: required. options: NULL means pnp_options_default.
- * Set the three buffers' inputs before the call (zero them for a size query). */
+ * Set the four buffers' inputs before the call (zero them for a size query). Every buffer is
+ * checked before any is written: when one is too small, the call returns
+ * PNP_ERR_BUFFER_TOO_SMALL with every count, the configuration, mirror_pair and family set, and
+ * writes no array. */
 PNP_API pnp_status_t pnp_solve(const pnp_problem_t* problem, const pnp_options_t* options,
                                pnp_result_t* result);
 
-/* Classification only: fills result->configuration and result->message; the buffers are untouched. */
+/* Classification only: fills result->configuration and result->message; the buffers, mirror_pair
+ * and family are untouched. */
 PNP_API pnp_status_t pnp_classify(const pnp_problem_t* problem, const pnp_options_t* options,
                                   pnp_result_t* result);
 
@@ -207,6 +258,51 @@ typedef struct pnp_theorem3_t {
 
 /* triangle: 9 doubles M1 M2 M3; height h != 0. */
 PNP_API pnp_status_t pnp_construct_theorem3(const double triangle[9], double height, pnp_theorem3_t* out);
+
+/* ---- n >= 4 ---- */
+
+/* A member of a collinear problem's family (Theorem 6): the pose whose optical centre is at angle
+ * (radians) on the family's circle, from a reference direction orthogonal to the line. Every angle
+ * gives an exact solution of (3.2). problem: the collinear problem that gave family (result.family
+ * of pnp_solve); family->present must be 1 and its numbers finite. R (row-major) and t are written
+ * on success only. */
+PNP_API pnp_status_t pnp_family_pose(const pnp_problem_t* problem, const pnp_family_t* family, double angle,
+                                     double R[9], double t[3]);
+
+/* The depth-ratio system (CN1) of Section 5.2: with M1, M2 fixed, each i = 3..n gives one quartic in
+ * y2 = x2/x1 and each pair 3 <= i < j <= n one more, (n-1)(n-2)/2 rows in all (n >= 4).
+ * coefficients: capacity_rows * 5 doubles, row k's five ascending coefficients at 5k.
+ * equations (optional, NULL): capacity_rows * 2 ints, which equation row k is, 0-based: (i, i) for
+ * |y_i m_i - m1|^2 = (d1i^2 / d12^2) |u|^2, (i, j) for the cross term of (5.4).
+ * rows (required): the number of rows. When it exceeds capacity_rows the call returns
+ * PNP_ERR_BUFFER_TOO_SMALL and writes nothing else; capacity_rows 0 with NULL arrays is a size
+ * query. A distance problem (PNP_IMAGE_NONE) gives the quartics in X2/X1. */
+PNP_API pnp_status_t pnp_depth_ratio_quartics(const pnp_problem_t* problem, double* coefficients, int* equations,
+                                              size_t capacity_rows, size_t* rows);
+
+/* The common real roots y2 of quartics (rows * 5 ascending coefficients, as pnp_depth_ratio_quartics
+ * gives them), in ascending order, from the null space of their coefficient matrix. There are at most
+ * PNP_MAX_DEPTH_RATIOS (4) of them; none when the rows have no common root within rounding.
+ * count (required): the number of roots. When it exceeds capacity the call returns
+ * PNP_ERR_BUFFER_TOO_SMALL and writes no root; a capacity of PNP_MAX_DEPTH_RATIOS always suffices.
+ * coefficients may be NULL when rows is 0 (no roots). */
+PNP_API pnp_status_t pnp_common_depth_ratios(const double* coefficients, size_t rows, double* roots, size_t capacity,
+                                             size_t* count);
+
+/* Result 3's configuration: adds lambda_count control points M_{3+k} = O + lambda_k (O' - O) to a
+ * P3P problem, on the line through the optical centre O of rotation solution `solution` (an index
+ * into the rotation set pnp_solve gives for p3p with default options) and its mirror O' across
+ * M1M2M3. Each lambda must lie in (0, 1), and not be 1/2 (that point is in the plane M1M2M3); then
+ * both O and O' fit every point. The problem keeps its image kind and intrinsics; the new images
+ * are those camera `solution` sees.
+ * object_points: 3 * capacity_points doubles; image_points: 2 * capacity_points doubles (normalized
+ * or pixels) or 3 * capacity_points (bearings), as p3p's image_kind. The first three points are
+ * p3p's own. n_out (required): 3 + lambda_count, the number of points. When it exceeds
+ * capacity_points the call returns PNP_ERR_BUFFER_TOO_SMALL and writes nothing else;
+ * capacity_points 0 with NULL arrays is a size query. */
+PNP_API pnp_status_t pnp_construct_mirror_pair(const pnp_problem_t* p3p, int solution, const double* lambdas,
+                                               size_t lambda_count, double* object_points, double* image_points,
+                                               size_t capacity_points, size_t* n_out);
 
 #ifdef __cplusplus
 }
