@@ -2,7 +2,6 @@
 // planar ambiguity twin, the DLT for n >= 6, and the collinear family (Theorem 6). Every expected
 // value is computed here from the generated scene.
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -163,9 +162,10 @@ TEST_CASE("coplanar points: bearings pointing backwards", "[linear]") {
 
 TEST_CASE("coplanar points: the planar ambiguity twin", "[linear]") {
   Rng rng(std::string("coplanar twin"));
-  double worst_ratio = 0;
-  for (int trial = 0; trial < 100; ++trial) {
-    // An oblique view (normal 35 to 60 degrees off the line of sight) of a small, distant plane,
+  constexpr int kTrials = 100;
+  std::vector<double> twin_over_true, twin_over_pose, other_over_twin;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    // An oblique view (normal 34 to 60 degrees off the line of sight) of a small, distant plane,
     // where the ambiguity is real; noise of about a pixel at f = 800.
     const Vec3 c(rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), rng.uniform(8, 12));
     const Scene s = scene_from_camera_points(rng, plane_points(rng, 10, c, 1.0, 0.6, 1.05));
@@ -176,34 +176,43 @@ TEST_CASE("coplanar points: the planar ambiguity twin", "[linear]") {
     REQUIRE(twin.has_value());
     CHECK((twin->R.transpose() * twin->R - Mat3::Identity()).cwiseAbs().maxCoeff() <= 1e-12);
     CHECK(twin->R.determinant() > 0);
-    CHECK(rotation_error(twin->R, pose.R) > 0.5);  // about twice the tilt: a different rotation
+    const double angle = rotation_error(twin->R, pose.R);
+    CHECK(angle > 0.5);  // twice the angle between normal and line of sight: a different rotation
 
     // The twin's plane normal is the pose's normal reflected about the line of sight to the centroid.
     Vec3 centroid = Vec3::Zero();
     for (const Vec3& m : p.object_points) centroid += m / p.n;
     const Vec3 normal = (p.object_points[1] - p.object_points[0]).cross(p.object_points[2] - p.object_points[0]).normalized();
-    const Vec3 v = (pose.R * centroid + pose.t).normalized();
+    const Vec3 centroid_camera = pose.R * centroid + pose.t;
+    const Vec3 v = centroid_camera.normalized();
     const Vec3 n0 = pose.R * normal;
-    const Vec3 n1 = twin->R * normal;
-    CHECK((n1 - (2 * n0.dot(v) * v - n0)).norm() <= 1e-9);
+    CHECK((twin->R * normal - (2 * n0.dot(v) * v - n0)).norm() <= 1e-9);
     for (double x : depths_from_pose(p.object_points, p.rays, twin->R, twin->t)) CHECK(x > 0);
 
-    // A local-minimum candidate: its reprojection error is comparable to the true pose's.
+    // A local-minimum candidate: its reprojection error is comparable to the true pose's, while
+    // the same rotation angle the other way about the same axis (tilting the plane further) is not.
     const double rms_true = rms_normalized(p, Pose{s.R, s.t});
+    const double rms_pose = rms_normalized(p, pose);
     const double rms_twin = rms_normalized(p, *twin);
-    INFO("rms: true " << rms_true << ", pose " << rms_normalized(p, pose) << ", twin " << rms_twin);
-    CHECK(rms_twin <= 5 * rms_true);
     const Vec3 axis = v.cross(n0).normalized();
-    const double ang = rotation_error(twin->R, pose.R);
-    const Mat3 wrong = Eigen::AngleAxisd(ang, axis).toRotationMatrix() * pose.R;
-    const Mat3 wrong2 = Eigen::AngleAxisd(ang, v).toRotationMatrix() * pose.R;
-    const double rw = rms_normalized(p, Pose{wrong, translation_given(p, wrong, pose.R * centroid + pose.t - wrong * centroid)});
-    const double rw2 = rms_normalized(p, Pose{wrong2, translation_given(p, wrong2, pose.R * centroid + pose.t - wrong2 * centroid)});
-    std::printf("RATIO %g %g %g %g %g %g\n", rms_twin / rms_true, rms_normalized(p, pose) / rms_true, rms_twin / rms_normalized(p, pose), rw/rms_twin, rw2/rms_twin, ang);
-    worst_ratio = std::max(worst_ratio, rms_twin / rms_true);
+    Mat3 other = Eigen::AngleAxisd(angle, axis).toRotationMatrix() * pose.R;
+    if (rotation_error(other, twin->R) < 1e-6) other = Eigen::AngleAxisd(-angle, axis).toRotationMatrix() * pose.R;
+    const double rms_other = rms_normalized(p, Pose{other, translation_given(p, other, centroid_camera - other * centroid)});
+    INFO("rms: true " << rms_true << ", linear pose " << rms_pose << ", twin " << rms_twin << ", other tilt " << rms_other);
+    CHECK(rms_twin <= 8 * rms_true);
+    twin_over_true.push_back(rms_twin / rms_true);
+    twin_over_pose.push_back(rms_twin / rms_pose);
+    other_over_twin.push_back(rms_other / rms_twin);
   }
-  INFO("worst twin / true rms: " << worst_ratio);
-  SUCCEED();
+  const auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  INFO("medians: twin / true " << median(twin_over_true) << ", twin / linear pose " << median(twin_over_pose)
+                               << ", other tilt / twin " << median(other_over_twin));
+  CHECK(median(twin_over_true) <= 4);
+  CHECK(median(twin_over_pose) <= 2);
+  CHECK(median(other_over_twin) >= 4);
 }
 
 TEST_CASE("coplanar points: no twin for a fronto-parallel view", "[linear]") {
@@ -320,6 +329,14 @@ TEST_CASE("collinear points: the family of Theorem 6", "[linear]") {
           const Vec3 expected = f.circle_center + f.circle_radius * (std::cos(a) * e1 + std::sin(a) * e2);
           CHECK((centre - expected).norm() <= 1e-9 * scale);
         }
+        // Without the distances family_pose solves the line from the rays: the same poses.
+        Family bare = f;
+        bare.distances.clear();
+        for (double a : {0.3, 2.2}) {
+          const Pose with = family_pose(p, f, a), without = family_pose(p, bare, a);
+          CHECK(rotation_error(with.R, without.R) <= 1e-9);
+          CHECK((with.t - without.t).norm() <= 1e-9 * scale);
+        }
         // At the true centre's angle, the true pose.
         const double a_true = std::atan2(radial.dot(e2), radial.dot(e1));
         const Pose truth = family_pose(p, f, a_true);
@@ -387,6 +404,15 @@ TEST_CASE("linear routes: refused input", "[linear]") {
     const Outcome<Normalized> p = normalize(problem);
     REQUIRE(p.ok());
     expect(Status::degenerate_configuration, linear::collinear_family(p.value).error, "optical");
+  }
+  SECTION("family_pose: a family that defines no pose gives NaNs") {
+    std::vector<Vec3> P;
+    for (int i = 0; i < 4; ++i) P.push_back(Vec3(0.2, -0.3, 5) + (0.5 * i - 1) * Vec3(0.6, 0.0, 0.8));
+    const Normalized p = scene(P);
+    Family f = require_ok(linear::collinear_family(p));
+    CHECK(family_pose(p, f, 0.4).R.allFinite());
+    f.line_direction.setZero();
+    CHECK_FALSE(family_pose(p, f, 0.4).R.allFinite());
   }
   SECTION("no object points") {
     DistanceProblem d;

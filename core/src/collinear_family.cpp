@@ -30,7 +30,10 @@
 // squares) has direction d and foot F_c, and w_c = -F_c / |F_c| points from the foot to the optical
 // centre; t = -R O(a). Since M_i - O(a) = (s_i - s_F) u - rho w_o maps to (s_i - s_F) d - rho w_c =
 // X_i b_i, every angle reproduces every ray exactly; the rotation about the line is the free
-// parameter, and the true pose is the member at the angle of the true centre.
+// parameter, and the true pose is the member at the angle of the true centre. The camera-frame line
+// comes from the family's distances when it carries one per point, else it is solved from the rays
+// as in collinear_family. Input that defines no pose (no object points, a zero or non-finite
+// line_direction, a non-finite radius or angle, rays that fix no line) gives a pose of NaNs.
 //
 // Assumptions. The points are collinear (spread off the best line within 1e-3 of their extent;
 // deciding collinearity to the caller's tolerance is classify's job), at least three of them are
@@ -184,6 +187,9 @@ Pose family_pose(const Normalized& p, const Family& family, double angle) {
   bad.t.setConstant(nan);
   const size_t n = static_cast<size_t>(p.n);
   if (!p.has_points || n < 2 || p.object_points.size() != n || p.bearings.size() != n) return bad;
+  if (!(family.line_direction.norm() > 0) || !family.line_direction.allFinite() || !family.line_point.allFinite() ||
+      !family.circle_center.allFinite() || !std::isfinite(family.circle_radius) || !std::isfinite(angle))
+    return bad;
   const Vec3 u = family.line_direction.normalized();
 
   // The fixed basis (e1, e2) orthogonal to u, and the centre at the angle.

@@ -103,12 +103,16 @@ struct NullSpace {
   double largest_null = 0;   // the largest singular value at or below it (0 if none measured)
 };
 
-NullSpace null_space(const Eigen::MatrixXd& M, double tau) {
+NullSpace null_space(const Eigen::MatrixXd& M) {
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(M, Eigen::ComputeFullV);
   const Eigen::VectorXd& s = svd.singularValues();
   const int cols = static_cast<int>(M.cols());
   NullSpace out;
   out.largest = s.size() > 0 ? s[0] : 0;
+  // Perturbation of the exact matrix: each row has errors <= kRowError (max-abs, the rows having
+  // unit max-abs), so |E|_2 <= |E|_F <= sqrt(rows * cols) kRowError. A singular value that small
+  // is indistinguishable from zero.
+  const double tau = kRowError * std::sqrt(static_cast<double>(M.rows() * M.cols()));
   int rank = 0;
   for (int a = 0; a < s.size(); ++a) {
     if (s[a] > tau) {
@@ -152,14 +156,14 @@ double sum_of_squares(const std::vector<std::array<double, 5>>& rows, double y, 
 }
 
 // Gauss-Newton on sum_i p_i(y)^2, kept only while it lowers the sum and stays within `reach`
-// of the starting value, so it cannot wander to another root.
+// (relative) of the starting value, so it cannot wander to another root.
 double polish(const std::vector<std::array<double, 5>>& rows, double y, double reach) {
   const double start = y;
   double g = 0, h = 0;
   double f = sum_of_squares(rows, y, &g, &h);
   for (int it = 0; it < 4 && f > 0 && h > 0; ++it) {
     const double next = y - g / h;
-    if (!(std::abs(next - start) <= reach)) break;
+    if (!(std::abs(next - start) <= reach * std::max(std::abs(start), 1.0))) break;
     double g2 = 0, h2 = 0;
     const double f2 = sum_of_squares(rows, next, &g2, &h2);
     if (!(f2 < f)) break;
@@ -290,75 +294,34 @@ std::vector<double> common_depth_ratios(const DepthRatioQuartics& quartics) {
   }
   if (rows.empty()) return {};
 
-  // Change the unknown to y = c + s z, so that the roots z are of order 1 and spread around 0.
-  // The centre c is the median over the rows of the mean of each row's roots, -c3 / (4 c4). For
-  // a small, distant object every depth ratio is close to |m1| / |m2| and so are the roots of
-  // every row; in powers of y, the Vandermonde vectors of such roots are all nearly (1, 1, ...)
-  // and the null space loses the digits that tell them apart, in powers of y - c it does not.
-  // (The digits already lost in the coefficients in y stay lost; see the header.) The scale s,
-  // a power of 2, is the median over the rows of (|b0| / |b4|)^(1/4) for the shifted
-  // coefficients b: the geometric mean of each row's |z|. Depth ratios of 100 or 0.01 would
-  // otherwise spread the Vandermonde vectors over 8 to 16 orders of magnitude.
-  const auto median = [](std::vector<double> v, double fallback) {
-    if (v.empty()) return fallback;
-    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-    return v[v.size() / 2];
-  };
-  std::vector<double> means;
-  for (const auto& r : rows)
-    if (std::abs(r[4]) > kRowError && std::isfinite(r[3] / r[4])) means.push_back(-r[3] / (4 * r[4]));
-  const double c = median(means, 0.0);
-  // Taylor shift: b_k = sum_{j >= k} binom(j, k) c^(j - k) r_j (repeated synthetic division),
-  // and the same sums of absolute values: the bound on the errors of b_k that the errors of the
-  // rows (kRowError times their max-abs, 1) carry into it.
-  std::vector<std::array<double, 5>> scaled = rows, bound(rows.size());
-  for (size_t i = 0; i < rows.size(); ++i) {
-    auto& b = scaled[i];
-    auto& e = bound[i];
-    for (int j = 0; j < 5; ++j) e[j] = 1;
-    for (int k = 0; k < 4; ++k)
-      for (int j = 3; j >= k; --j) {
-        b[j] += c * b[j + 1];
-        e[j] += std::abs(c) * e[j + 1];
-      }
-  }
+  // Scale the unknown, y = s z with s a power of 2 (exact), so the roots z are of order 1: s is
+  // the median over the rows of (|c0| / |c4|)^(1/4), the geometric mean of each row's roots'
+  // magnitudes. Depth ratios of 100 or 0.01 would otherwise spread the Vandermonde vectors over
+  // 8 to 16 orders of magnitude.
   std::vector<double> logs;
-  for (const auto& r : scaled) {
-    if (r[4] == 0) continue;
-    double fujiwara = 0;  // every root has |z| <= 2 max_k |b_k / b_4|^(1 / (4 - k))
-    for (int k = 0; k < 4; ++k) fujiwara = std::max(fujiwara, std::pow(std::abs(r[k] / r[4]), 1.0 / (4 - k)));
-    if (fujiwara > 0 && std::isfinite(fujiwara)) logs.push_back(std::log2(fujiwara));
+  for (const auto& r : rows)
+    if (r[0] != 0 && r[4] != 0) logs.push_back(std::log2(std::abs(r[0] / r[4])) / 4);
+  double s = 1;
+  if (!logs.empty()) {
+    std::nth_element(logs.begin(), logs.begin() + static_cast<std::ptrdiff_t>(logs.size() / 2), logs.end());
+    s = std::ldexp(1.0, static_cast<int>(std::lround(logs[logs.size() / 2])));
   }
-  const double s = std::ldexp(1.0, static_cast<int>(std::lround(median(logs, 0.0))));
-  // Each row is scaled to unit max-abs again. Its coefficients are then known to kRowError times
-  // its amplification alpha = max_k e_k s^k / max_k |b_k| s^k >= 1 (alpha = 1 unshifted): a row
-  // whose shifted coefficients are small beside the ones they came from has lost digits to the
-  // representation in powers of y, and the rank threshold counts them lost.
-  double alpha2 = 0;  // sum over the rows of alpha^2
-  for (size_t i = 0; i < rows.size(); ++i) {
-    double p = 1, big = 0, err = 0;
-    for (int k = 0; k < 5; ++k) {
-      scaled[i][k] *= p;
-      big = std::max(big, std::abs(scaled[i][k]));
-      err = std::max(err, bound[i][k] * p);
+  std::vector<std::array<double, 5>> scaled = rows;
+  for (auto& r : scaled) {
+    double p = 1;
+    for (double& c : r) {
+      c *= p;
       p *= s;
     }
-    if (!(big > 0)) return {};  // a row that vanishes after the change of variable: no digits left
-    for (double& a : scaled[i]) a /= big;
-    alpha2 += (err / big) * (err / big);
+    normalize_row(r);
   }
 
   // The degree of the Macaulay matrix: the smallest D from which the nullity stops decreasing.
   int D = 4;
-  // Perturbation of the exact Macaulay matrix: row i of each of its D - 3 shifted copies has
-  // errors <= kRowError alpha_i in each of its D + 1 entries, so |E|_2 <= |E|_F <=
-  // kRowError sqrt((D - 3)(D + 1) sum alpha_i^2) (= kRowError sqrt(rows cols) unshifted). A
-  // singular value that small is indistinguishable from zero.
-  const auto tau = [&](int degree) { return kRowError * std::sqrt((degree - 3) * (degree + 1) * alpha2); };
-  NullSpace ns = null_space(macaulay(scaled, D), tau(D));
+  NullSpace ns = null_space(macaulay(scaled, D));
   if (ns.nullity == 0) return {};
   for (int next = 5; next <= 8; ++next) {
-    NullSpace nn = null_space(macaulay(scaled, next), tau(next));
+    NullSpace nn = null_space(macaulay(scaled, next));
     if (nn.nullity == 0) return {};
     if (nn.nullity == ns.nullity) break;
     D = next;
@@ -405,20 +368,20 @@ std::vector<double> common_depth_ratios(const DepthRatioQuartics& quartics) {
       const std::complex<double> lambda = alpha / beta;
       if (!std::isfinite(lambda.real()) || !std::isfinite(lambda.imag())) continue;
       if (lambda.imag() < 0) continue;  // the conjugate of a pair: its partner speaks for both
-      if (lambda.imag() > real_tol * std::max(1.0, std::abs(lambda))) continue;
-      roots.push_back(lambda.real());
+      if (lambda.imag() > real_tol * std::abs(lambda)) continue;
+      roots.push_back(s * lambda.real());
     }
     std::sort(roots.begin(), roots.end());
     // Distinct roots closer than sqrt(err) cannot be told apart; merge them.
     std::vector<double> merged;
     for (double r : roots) {
-      if (!merged.empty() && std::abs(r - merged.back()) <= real_tol * std::max({1.0, std::abs(r), std::abs(merged.back())}))
+      if (!merged.empty() && std::abs(r - merged.back()) <= real_tol * std::max(std::abs(r), std::abs(merged.back())))
         continue;
       merged.push_back(r);
     }
     // Polish each root on the original rows (Gauss-Newton on the sum of squares), only where it
     // lowers the residual and stays near the eigenvalue.
-    for (double& r : merged) r = polish(rows, c + s * r, 8 * real_tol * s * std::max(1.0, std::abs(r)));
+    for (double& r : merged) r = polish(rows, r, 8 * real_tol);
     std::sort(merged.begin(), merged.end());
     return merged;
   }

@@ -209,11 +209,15 @@ Outcome<Result> general_route(const Normalized& p, const Options& options, Resul
       candidates.push_back({dlt.value, +1});
     }
 
-  // Exact solutions: candidates that fit every point, after polishing on every point.
+  // Exact solutions: candidates that fit every point, after polishing on every point. Rounding in
+  // the triple's solve leaves misfits far below sqrt(tolerance); a larger misfit is noise or a
+  // wrong candidate, which polishing could not bring within tolerance, so it is not tried.
   std::vector<Candidate> exact;
   for (const Candidate& c : candidates) {
     Candidate polished = c;
-    if (ray_angle_residual(p.object_points, p.rays, c.pose.R, c.pose.t) > tol) {
+    const double misfit = ray_angle_residual(p.object_points, p.rays, c.pose.R, c.pose.t);
+    if (misfit > std::sqrt(tol)) continue;
+    if (misfit > tol) {
       polished.pose = polish(p, c, plane);
       if (!(ray_angle_residual(p.object_points, p.rays, polished.pose.R, polished.pose.t) <= tol)) continue;
     }
