@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Install the dependencies, build only the CLI, and solve the example problems.
+# Install the dependencies, build only the CLI, and solve the example problems (P3P, then n >= 4).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -8,5 +8,7 @@ bash scripts/install-deps.sh
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DPNPKIT_BUILD_CLI=ON
 cmake --build build --target pnpkit_cli
 
-echo "\$ build/cli/pnpkit solve examples/equilateral.jsonl"
-build/cli/pnpkit solve examples/equilateral.jsonl
+for example in examples/equilateral.jsonl examples/pnp.jsonl; do
+  echo "\$ build/cli/pnpkit solve $example"
+  build/cli/pnpkit solve "$example"
+done
