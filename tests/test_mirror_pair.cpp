@@ -1,8 +1,10 @@
 // Result 3 (Section 4, Appendix A): control points on the line through a mirrored pair of optical
 // centres O, O' are fitted by both the rotation solution and its reflection across M1M2M3.
 // construct_mirror_pair builds such problems; the checks here recompute the mirror, the rays and
-// the residuals themselves. Also: a P4P problem with 5 Def 3 solutions (Theorem 4's bound), found
-// by bench/p4p_five_search.cpp and stored in examples/p4p_five.jsonl.
+// the residuals themselves, then hold solve() to Result 3 (the pair is among the Def 3 solutions,
+// and for n >= 5 it is all of them). Also: P4P problems with 5 Def 3 solutions (Theorem 4's
+// bound), one found by bench/p4p_five_search.cpp and stored in examples/p4p_five.jsonl, and the
+// closed form behind it for any triangle without a right angle.
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -68,8 +70,8 @@ double random_lambda(Rng& rng) {
   return rng.uniform(0, 1) < 0.5 ? l : 1 - l;
 }
 
-// All the Result 3 checks for one constructed problem. Returns false when the construction was
-// (rightly) refused because the camera sees the normal direction behind it.
+// All the Result 3 checks for one constructed problem, then solve() on it. Returns false when the
+// construction was (rightly) refused because the camera sees the normal direction behind it.
 bool check_construction(const Problem& p3p, int solution, const std::vector<double>& lambdas) {
   const Result r = require_ok(solve(p3p));
   REQUIRE(solution < r.rotation.count());
@@ -128,6 +130,32 @@ bool check_construction(const Problem& p3p, int solution, const std::vector<doub
   CHECK(all_in_front(out.object_points, rays, s.R, s.t));
   CHECK(all_in_front(out.object_points, rays, twin.R, twin.t));
   CHECK(twin.R.determinant() < 0);
+
+  // solve() of the new problem (n >= 4): the pair is among its Def 3 solutions, linked by
+  // mirror_of and reported as Result 3's mirror pair; for n >= 5 it is the whole set.
+  const Result all = require_ok(solve(out));
+  const auto same = [&](const PoseSolution& a, const Pose& b) {
+    return rotation_error(a.R, b.R) <= 1e-7 && (a.center + b.R.transpose() * b.t).norm() <= 1e-7 * scale;
+  };
+  int i = -1, j = -1;
+  for (int k = 0; k < all.orthogonal.count(); ++k) {
+    if (same(all.orthogonal.solutions[k], Pose{s.R, s.t})) i = k;
+    if (same(all.orthogonal.solutions[k], twin)) j = k;
+  }
+  INFO("solve(): " << all.orthogonal.count() << " Def 3 solutions; the pair at " << i << ", " << j);
+  REQUIRE(i >= 0);
+  REQUIRE(j >= 0);
+  CHECK(all.orthogonal.solutions[i].det == 1);
+  CHECK(all.orthogonal.solutions[j].det == -1);
+  CHECK(all.orthogonal.solutions[i].mirror_of == j);
+  CHECK(all.orthogonal.solutions[j].mirror_of == i);
+  REQUIRE(all.mirror_pair.has_value());
+  CHECK(all.mirror_pair->orthogonal[0] == i);
+  CHECK(all.mirror_pair->orthogonal[1] == j);
+  if (lambdas.size() >= 2) {
+    CHECK(all.orthogonal.count() == 2);
+    CHECK(all.mirror_pair->only_solutions);
+  }
   return true;
 }
 
@@ -365,6 +393,18 @@ TEST_CASE("P4P with 5 solutions: the mirror pair and 3 more candidates fit all f
   // This one is the w = +Pi/h kind (see below): the true camera, and four reflections.
   CHECK(std::count(dets.begin(), dets.end(), +1) == 1);
 
+  // solve() finds them: 5 under Defs 1 and 3 (Theorem 4's bound), 1 under Def 2.
+  Problem p;
+  p.image_kind = ImageKind::bearings;
+  p.object_points = kFiveM;
+  p.bearings = kFiveBearings;
+  const Result r = require_ok(solve(p));
+  CHECK(r.orthogonal.count() == 5);
+  CHECK(r.distance.count() == 5);
+  CHECK(r.rotation.count() == 1);
+  REQUIRE(r.mirror_pair.has_value());
+  CHECK_FALSE(r.mirror_pair->only_solutions);
+
   // The file holds the same numbers.
   std::ifstream in(std::string(PNPKIT_EXAMPLES_DIR) + "/p4p_five.jsonl");
   REQUIRE(in.good());
@@ -421,7 +461,16 @@ TEST_CASE("P4P with 5 solutions over the orthocentre of any non-right triangle",
       rays.push_back(c.camera.R * (M4 - c.center));
       const std::vector<int> dets = five_solution_checks(M, rays);
       CHECK(dets.size() == 5);
-      CHECK(std::count(dets.begin(), dets.end(), +1) == (sign < 0 ? 4 : 1));
+      const int rotations = sign < 0 ? 4 : 1;
+      CHECK(std::count(dets.begin(), dets.end(), +1) == rotations);
+      Problem p;
+      p.image_kind = ImageKind::bearings;
+      p.object_points = M;
+      p.bearings = rays;
+      const Result r = require_ok(solve(p));
+      CHECK(r.orthogonal.count() == 5);
+      CHECK(r.distance.count() == 5);
+      CHECK(r.rotation.count() == rotations);
     }
   }
 }
