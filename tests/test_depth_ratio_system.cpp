@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -170,7 +171,7 @@ MirrorSample mirror_sample(Rng& rng, double lambda) {
     const Vec3 M4 = lambda * Oprime;
     if (!(M4.z() > 0.5) || (C[1] - C[0]).cross(C[2] - C[0]).norm() < 1) continue;
     C.push_back(M4);
-    // Object frame: M = Q^T (C - c), so the camera is R = Q, t = c.
+    // Object frame: M = R^T (P - t) for a random pose (R, t), the true camera.
     MirrorSample out;
     out.s.R = rng.rotation();
     out.s.t = Vec3(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-3, 3));
@@ -220,6 +221,105 @@ TEST_CASE("cn1: a mirror pair (Result 3) shares y2, a common root and a double r
       const std::array<double, 5> dc{c[1], 2 * c[2], 3 * c[3], 4 * c[4], 0.0};
       CHECK(relative_residual(dc, y2) < 1e-8);
     }
+  }
+}
+
+// Two different poses that fit n points: two rotation solutions (R_a, t_a), (R_b, t_b) of a random
+// P3P problem, and extra points M on the curve where both cameras see M along one ray:
+// R_a (M - O_a) parallel to R_b (M - O_b). With M = O_a + lambda d that needs
+// [R_a d, R_b (O_a - O_b), R_b d] = 0, a quadratic cone d^T R_a^T R_b [O_a - O_b]_x d = 0, and
+// then lambda from R_a d x (R_b (O_a - O_b) + lambda R_b d) = 0. The P3P solutions come from
+// solve() on the triangle; the test checks for itself that both poses fit every point.
+struct TwoPoseSample {
+  Sample s;
+  Mat3 Rb;
+  Vec3 tb;
+};
+
+Mat3 skew(const Vec3& v) {
+  Mat3 m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+std::optional<TwoPoseSample> two_pose_sample(Rng& rng, int n) {
+  for (int attempt = 0; attempt < 200; ++attempt) {
+    TwoPoseSample out;
+    out.s = random_sample(rng, 3);
+    const Result p3p = require_ok(solve(out.s.problem));
+    const auto xa = true_depths(out.s, out.s.R, out.s.t);
+    const PoseSolution* other = nullptr;
+    for (const PoseSolution& x : p3p.rotation.solutions) {
+      const auto xb = true_depths(out.s, x.R, x.t);
+      if (rel(xb[1] / xb[0], xa[1] / xa[0]) > 1e-2) other = &x;
+    }
+    if (!other) continue;
+    out.Rb = other->R;
+    out.tb = other->t;
+    const Mat3& Ra = out.s.R;
+    const Vec3 Oa = -Ra.transpose() * out.s.t, Ob = -out.Rb.transpose() * out.tb;
+    const Mat3 K0 = Ra.transpose() * out.Rb * skew(Oa - Ob);
+    const Mat3 K = (K0 + K0.transpose()) / 2;
+    const Vec3 n3 = (out.s.M[1] - out.s.M[0]).cross(out.s.M[2] - out.s.M[0]).normalized();
+    const double size = (out.s.M[1] - out.s.M[0]).norm() + (out.s.M[2] - out.s.M[0]).norm();
+    for (int tries = 0; tries < 200 && static_cast<int>(out.s.M.size()) < n; ++tries) {
+      // d = d0 + tau e on the cone: a tau^2 + 2 b tau + c = 0.
+      const Vec3 d0 = Ra.transpose() * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), 1.0);
+      const Vec3 e = rng.unit_vector();
+      const double a = e.dot(K * e), b = d0.dot(K * e), c = d0.dot(K * d0);
+      const double disc = b * b - a * c;
+      if (!(disc > 0) || a == 0) continue;
+      const double tau = (-b + (rng.uniform(0, 1) < 0.5 ? 1 : -1) * std::sqrt(disc)) / a;
+      const Vec3 d = d0 + tau * e;
+      const Vec3 c1 = (Ra * d).cross(out.Rb * (Oa - Ob)), c2 = (Ra * d).cross(out.Rb * d);
+      const double lambda = -c1.dot(c2) / c2.squaredNorm();
+      const Vec3 M = Oa + lambda * d;
+      const Vec3 Xa = Ra * M + out.s.t, Xb = out.Rb * M + out.tb;
+      if (!(Xa.z() > 0.5) || !(Xb.dot(Xa) > 0) || Xa.norm() > 30) continue;
+      if (Xa.head<2>().cwiseAbs().maxCoeff() > 1.5 * Xa.z()) continue;
+      if (Xa.cross(Xb).norm() > 1e-12 * Xa.norm() * Xb.norm()) continue;
+      if (std::abs(n3.dot(M - out.s.M[0])) < 0.05 * size) continue;  // not coplanar with M1 M2 M3
+      bool separate = true;  // and not close to an earlier point or ray
+      for (size_t i = 0; i < out.s.M.size(); ++i)
+        separate = separate && (M - out.s.M[i]).norm() > 0.05 * size &&
+                   (Xa / Xa.z() - out.s.m[i]).norm() > 1e-2;
+      if (!separate) continue;
+      out.s.M.push_back(M);
+      out.s.m.push_back(Xa / Xa.z());
+      out.s.problem.object_points.push_back(M);
+      out.s.problem.image_points.push_back(out.s.m.back().head<2>());
+    }
+    if (static_cast<int>(out.s.M.size()) == n) return out;
+  }
+  return std::nullopt;
+}
+
+TEST_CASE("cn1: two poses fit all points: both y2 are common roots (nullity 2)", "[cn1]") {
+  Rng rng("cn1: two poses");
+  for (int n : {4, 5}) {
+    int built = 0;
+    for (int trial = 0; trial < 20; ++trial) {
+      const auto ts = two_pose_sample(rng, n);
+      if (!ts) continue;
+      ++built;
+      const Sample& s = ts->s;
+      const auto xa = true_depths(s, s.R, s.t), xb = true_depths(s, ts->Rb, ts->tb);
+      INFO("n = " << n << ", trial " << trial);
+      for (int i = 0; i < n; ++i) {
+        REQUIRE(xa[i] > 0);
+        REQUIRE(xb[i] > 0);
+        CHECK((xb[i] * s.m[i] - (ts->Rb * s.M[i] + ts->tb)).norm() <= 1e-9 * xb[i] * s.m[i].norm());
+      }
+      const double ya = xa[1] / xa[0], yb = xb[1] / xb[0];
+      const Normalized p = require_ok(normalize(s.problem));
+      const DepthRatioQuartics q = require_ok(depth_ratio_quartics(p));
+      check_sample(s, q, ya);
+      for (const auto& c : q.coefficients) CHECK(relative_residual(c, yb) < 1e-9);
+      const auto roots = common_depth_ratios(q);
+      INFO("y2 " << ya << " and " << yb << ", common roots " << list(roots));
+      CHECK(nearest(roots, yb) < 1e-8);
+    }
+    CHECK(built >= 10);
   }
 }
 
@@ -320,6 +420,60 @@ TEST_CASE("cn1: no common root, and the degenerate all-zero system", "[cn1]") {
   CHECK(common_depth_ratios(DepthRatioQuartics{}).empty());
 }
 
+// The two routes for n >= 4 agree: the y2 = x2 / x1 of solve()'s exact pose solutions (Def 2 and
+// Def 3; a reflection has the same depths as the pose it reflects, and Def 3 already contains
+// Def 2) are exactly the common roots of (CN1). solve() works from P3P candidates of a triple it
+// picks and keeps those that fit every point; the roots come from the null space of the
+// quartics' coefficients.
+void check_routes_agree(const Sample& s, const std::string& what) {
+  const Result r = require_ok(solve(s.problem));
+  std::vector<double> from_solve;
+  for (const auto* set : {&r.rotation.solutions, &r.orthogonal.solutions})
+    for (const PoseSolution& x : *set) {
+      const auto depth = true_depths(s, x.R, x.t);
+      const double y2 = depth[1] / depth[0];
+      if (nearest(from_solve, y2) > 1e-7) from_solve.push_back(y2);
+    }
+  std::sort(from_solve.begin(), from_solve.end());
+  const auto roots = common_depth_ratios(require_ok(depth_ratio_quartics(require_ok(normalize(s.problem)))));
+  INFO(what << ": solve() y2 " << list(from_solve) << ", common roots " << list(roots) << " ("
+            << r.rotation.count() << " rotation, " << r.orthogonal.count() << " orthogonal solutions)");
+  CHECK(!from_solve.empty());
+  CHECK(roots.size() == from_solve.size());
+  for (double y : from_solve) CHECK(nearest(roots, y) < 1e-7);
+  for (double y : roots) CHECK(nearest(from_solve, y) < 1e-7);
+}
+
+TEST_CASE("cn1: the (CN1) roots are the y2 of solve()'s solutions, n = 4 and 5", "[cn1]") {
+  Rng rng("cn1: routes agree");
+  for (int n : {4, 5})
+    for (int trial = 0; trial < 200; ++trial)
+      check_routes_agree(random_sample(rng, n), "n = " + std::to_string(n) + ", trial " + std::to_string(trial));
+  Rng two("cn1: routes agree, two poses");
+  for (int n : {4, 5}) {
+    int built = 0;
+    for (int trial = 0; trial < 10; ++trial)
+      if (const auto ts = two_pose_sample(two, n)) {
+        ++built;
+        check_routes_agree(ts->s, "two poses, n = " + std::to_string(n) + ", trial " + std::to_string(trial));
+        CHECK(common_depth_ratios(require_ok(depth_ratio_quartics(require_ok(normalize(ts->s.problem))))).size() >= 2);
+      }
+    CHECK(built >= 5);
+  }
+  Rng mirror("cn1: routes agree, mirror pair");
+  for (double lambda : {0.3, 0.7})
+    for (int trial = 0; trial < 10; ++trial) {
+      const MirrorSample ms = mirror_sample(mirror, lambda);
+      const Result r = require_ok(solve(ms.s.problem));
+      // Both twins are Def 3 solutions with one y2.
+      int reflections = 0;
+      for (const PoseSolution& x : r.orthogonal.solutions) reflections += x.det < 0;
+      CHECK(reflections >= 1);
+      CHECK(r.mirror_pair.has_value());
+      check_routes_agree(ms.s, "mirror pair, lambda " + std::to_string(lambda) + ", trial " + std::to_string(trial));
+    }
+}
+
 // Not part of [cn1]: prints the singular values of C (m x 5) and of the degree-5 Macaulay matrix
 // (rows p_i and y p_i, 6 columns) for random problems like those above: the numbers the rank
 // threshold in core/src/depth_ratio_system.cpp is chosen against. C has rank 3 for every n (its
@@ -369,7 +523,7 @@ TEST_CASE("cn1 stats: singular values of the coefficient matrix", "[cn1-stats][.
       least_kept = kept.front();
       med_kept = kept[kept.size() / 2];
       WARN("n = " << n << (kind == ImageKind::bearings ? " bearings" : " normalized")
-                  << ": C: largest sigma_4 / sigma_1 " << c_fourth << "; Macaulay D = 5: largest sigma_6 / sigma_1 "
+                  << ": C: largest sigma_4 / sigma_1 " << (n == 4 ? std::string("(3 rows)") : std::to_string(c_fourth)) << "; Macaulay D = 5: largest sigma_6 / sigma_1 "
                   << worst_null << ", sigma_5 / sigma_1 smallest " << least_kept << ", 1st percentile "
                   << kept[kept.size() / 100] << ", median " << med_kept);
     }

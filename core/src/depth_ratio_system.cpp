@@ -12,18 +12,24 @@
 // Pair i < j, from (y_i m_i - m1).(y_j m_j - m1) = B_ij |u|^2 (the corrected (5.4)),
 // B_ij = (d1i^2 + d1j^2 - dij^2) / (2 d12^2), times S_i S_j:
 //   N_i N_j g_ij - N_i S_j g1i - N_j S_i g1j + S_i S_j g11 - B_ij U S_i S_j = 0
-// Each is a polynomial of degree <= 4 in y2.
+// Each is a polynomial of degree <= 4 in y2. Rows come in the order of the header: the singles
+// i = 3..n, then the pairs (i, j) in lexicographic order; each row is divided by its largest
+// coefficient in absolute value (unit max-abs; a row that vanishes identically, e.g. when m_i is
+// orthogonal to m1 and m2 so that m_i.u = 0 for every y2, stays all zero: (CN1) says nothing
+// there, the paper's case (iii) for that point). For a DistanceProblem there are no rays: the
+// rows are built from the cosines as the Gram matrix of unit rays, so they are in y2 = X2 / X1.
 //
 // The common roots (Quan and Lan's linear method). Every common root r makes the Vandermonde
 // vector v(r) = (1, r, ..., r^4) a null vector of the stacked m x 5 coefficient matrix C. But C
 // has a second null vector for every n >= 4, which is not a Vandermonde vector: its rank is 3,
 // not 4, however many rows it has. The reason: at a root y_c of |u|^2 (complex, u isotropic),
 // N_i = m1.u and (m_i.u)(y_i m_i - m1) = (m1.u) m_i - (m_i.u) m1 = u x (m_i x m1), so every row
-// of (CN1) takes the value
-//   p(y_c) = (u x a_i).(u x a_j) = |u|^2 a_i.a_j - (u.a_i)(u.a_j) = -y_c^2 [m2 m_i m1] [m2 m_j m1]
-// (a_i = m_i x m1, and u.a_i = y_c [m2, m_i, m1]), minus B_ij |u|^2 (...) = 0. So p(y_c) / y_c^2
-// is real for every row: one real linear condition Im(p(y_c) / y_c^2) = 0 shared by all the
-// rows, a phantom null vector. (Measured: sigma_4 / sigma_1 ~ 1e-16 for n = 4, 5, 8.)
+// of (CN1), where the |u|^2 term drops out, takes the value
+//   p(y_c) = (u x a_i).(u x a_j) = |u|^2 a_i.a_j - (u.a_i)(u.a_j) = -y_c^2 [m2, m_i, m1] [m2, m_j, m1]
+// (a_i = m_i x m1, u.a_i = y_c [m2, m_i, m1]). So p(y_c) / y_c^2 is real for every row: one real
+// linear condition Im(p(y_c) / y_c^2) = 0 that all the rows share, a phantom null vector of C.
+// (Measured on 2000 random problems each: sigma_4 / sigma_1 <= 2e-12 for n = 5 and 8, with
+// sigma_3 / sigma_1 typically 1e-2 to 1e-1.)
 // So C is extended to the Macaulay matrix of degree D: the rows y^s p_i(y), s = 0..D-4, in the
 // columns 1, y, ..., y^D. The phantom does not survive the shift (Im(p(y_c) / y_c) is not 0),
 // and the null space is spanned by the v_D(r) of the common roots (with derivatives for
@@ -36,8 +42,23 @@
 // times a k x k matrix T whose eigenvalues are the roots (the shift structure of Vandermonde
 // vectors). The code solves the equivalent k x k pencil (Q^T N1) - lambda (Q^T N0), Q the leading
 // k left singular vectors of [N0 N1], by the QZ algorithm, which also handles a root at infinity
-// (N0 singular) by giving it beta = 0. For k = 1 this is y = (N0 . N1) / |N0|^2, the least-squares
-// form of N[1] / N[0] that also checks the higher powers.
+// (N0 singular) by giving it beta = 0. For k = 1 this is y = (q . N1) / (q . N0), q the unit vector
+// nearest both N0 and N1: N[1] / N[0] using every power, and the second singular value of
+// [N0 N1] checks that the higher powers are consistent.
+//
+// Limits. The rows are in powers of y2 (the API's representation), and for a small, distant
+// object every root is close to |m1| / |m2|, where that representation has lost the digits that
+// separate them (the P3P route shifts to z = y2 - 1 for this reason). Measured on 5000 random
+// problems with an object of size ~2 at distance 100 (rays within 0.01 rad): for n = 4 no common
+// root is found in 35% of them, and where one is, its median relative error is 3e-9; for n = 5
+// and 8 a root is found in 99.9%, median error 3e-9, but the 90th percentile is 1e-5 (n = 5)
+// and 1e-7 (n = 8), and the worst is 2e-2 off. At distance 10 (rays within 0.1 rad): roots found
+// in 99.7% or more, median error 4e-12, worst 1e-6 (and one 6e-3 for n = 5). solve() is the
+// accurate route there.
+//
+// Roots are reported whatever their sign: (CN1) does not know that depths are positive, so a
+// common root can also belong to a configuration with some x_i < 0 (none was met on random
+// problems, where the roots were exactly the y2 of solve()'s solutions).
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 
@@ -62,11 +83,13 @@ constexpr double kEps = std::numeric_limits<double>::epsilon();
 // ~10 eps relative to the largest term in the sum; but the rows have unit max-abs, and a row
 // whose terms cancel has errors larger by the cancellation factor. That happens for an equation
 // that is nearly an identity: M_i close to M2 seen along a ray close to m2 (or close to M1 along
-// m1) makes row (i, i) nearly |u|^2 = |u|^2. Measured on 20000 random n = 8 problems: median
-// 10-100 eps, worst 1e5 eps (one problem, M5 0.1 from M2 with 0.011 rad between the rays), and
-// the largest rounding-level singular value reached 2.7 sqrt(rows cols) 1e3 eps. Hence 1e4 eps:
-// with it no common root was lost on 120000 random problems (n = 4, 5, 8, images and bearings),
-// while the smallest true singular value seen stayed above 70 times the threshold.
+// m1) makes row (i, i) nearly |u|^2 = |u|^2. Measured against the rows formed in long double on
+// 20000 random problems, the largest coefficient error among a problem's rows: n = 8 median
+// 13 eps, 99th percentile 370 eps, worst 9.5e4 eps (M5 0.15 from M2, d12 = 9.4, 0.011 rad between
+// their rays); n = 4: 3, 140, 1e4 eps. The largest rounding-level singular value of the Macaulay
+// matrix reached 2.7 sqrt(rows cols) 1e3 eps. Hence 1e4 eps: with it no common root was lost
+// on 120000 random problems (n = 4, 5, 8, images and bearings), while the smallest true singular
+// value seen stayed above 60 times the threshold.
 constexpr double kRowError = 1e4 * kEps;
 
 // Polynomial products, ascending coefficients.
@@ -221,11 +244,11 @@ Outcome<DepthRatioQuartics> depth_ratio_quartics(const Normalized& problem) {
   // The left-hand sides (m_i.u)(m_j.u) (y_i m_i - m1).(y_j m_j - m1) = P_i . P_j, with the vector
   // polynomials P_i = N_i m_i - (m_i.u) m1 (quadratic). With rays, P_i is formed as a vector,
   //   P_i = A_i |u|^2 m_i + u x a_i,  a_i = m_i x m1,  u x a_i = y2 (m2 x a_i) - m1 x a_i,
-  // (from (m1.u) m_i - (m_i.u) m1 = u x (m_i x m1)): the Gram form
+  // (from (m1.u) m_i - (m_i.u) m1 = u x (m_i x m1)). The Gram form
   // N_i N_j g_ij - N_i S_j g1i - N_j S_i g1j + S_i S_j g11 is the same polynomial, but its terms
-  // cancel when the rays are close, and the vector form keeps those digits (it cut the largest
-  // rounding-level singular value of the stacked rows by 5-30x in the samples measured). Without
-  // rays (a DistanceProblem) only the Gram form is available.
+  // cancel where the vector form's do not (measured on random problems: common roots 1.5-2x more
+  // accurate, the largest rounding-level singular value 25% smaller). Without rays (a
+  // DistanceProblem) only the Gram form is available.
   const bool vectors = !problem.rays.empty();
   std::vector<std::array<Vec3, 3>> P(n);
   if (vectors) {

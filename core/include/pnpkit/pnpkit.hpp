@@ -267,15 +267,18 @@ Pose mirror_pose(const std::array<Vec3, 3>& triangle, const Pose& pose);
 // (n-1)(n-2)/2 quartics in all. Their common roots are the solutions' y2 (Quan-Lan's linear
 // method: the null space of the coefficient matrix).
 struct DepthRatioQuartics {
-  // One row per quartic, ascending coefficients in y2 for the user's rays m_i.
+  // One row per quartic, ascending coefficients in y2 for the user's rays m_i, scaled to unit
+  // largest magnitude.
   std::vector<std::array<double, 5>> coefficients;
   // Which equation each row is: (i, i) for |y_i m_i - m1|^2, (i, j) for the cross term (0-based).
   std::vector<std::pair<int, int>> equations;
 };
 Outcome<DepthRatioQuartics> depth_ratio_quartics(const Normalized& problem);
 // The common real roots y2 of the quartics, from the null space of their coefficient matrix
-// (its Vandermonde structure gives the roots as the eigenvalues of a shift). Empty when the
-// matrix has full rank (no common root within rounding).
+// (its Vandermonde structure gives the roots as the eigenvalues of a shift). The m x 5 matrix
+// itself always has rank 3 (every row satisfies one extra linear condition at the complex roots
+// of |u|^2), so it is extended by the rows y2 p_i (Macaulay) until the null space holds only
+// Vandermonde vectors. Empty when there is no common root within rounding.
 std::vector<double> common_depth_ratios(const DepthRatioQuartics& quartics);
 
 // Largest angle (radians) between m_i and R M_i + t.
