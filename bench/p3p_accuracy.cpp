@@ -32,23 +32,15 @@
 #include <string>
 #include <vector>
 
-#include <sched.h>
-#include <unistd.h>
-
 #include <Eigen/SVD>
 
+#include "bench_common.hpp"
 #include "generators.hpp"
 #include "pnpkit/pnpkit.hpp"
 
-#ifndef PNPKIT_BENCH_COMPILER
-#define PNPKIT_BENCH_COMPILER "unknown"
-#endif
-#ifndef PNPKIT_BENCH_BUILD_TYPE
-#define PNPKIT_BENCH_BUILD_TYPE "unknown"
-#endif
-
 namespace {
 
+using namespace pnpkit::bench;  // seeds, machine, statistics, parse_u64, JSON (bench_common.hpp)
 using pnpkit::Mat3;
 using pnpkit::Vec3;
 using pnpkit::testing::P3PSample;
@@ -62,13 +54,7 @@ constexpr std::size_t kMaxFailuresListed = 10;
 constexpr std::size_t kMaxErrorMessages = 5;
 constexpr int kHistogramBins = 5;              // counts 0..4; bin 5 holds "more than 4"
 
-// SplitMix64: a per-problem seed from the run seed and the index, so any problem replays alone.
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
+// A per-problem seed from the run seed and the index (SplitMix64), so any problem replays alone.
 std::uint64_t problem_seed(std::uint64_t run_seed, std::uint64_t index) {
   return splitmix64(run_seed ^ splitmix64(index));
 }
@@ -76,12 +62,6 @@ std::uint64_t problem_seed(std::uint64_t run_seed, std::uint64_t index) {
 P3PSample make_sample(std::uint64_t seed) {
   Rng rng(seed);
   return pnpkit::testing::lambda_twist_sample(rng);
-}
-
-std::string hex(std::uint64_t v) {
-  std::ostringstream os;
-  os << "0x" << std::hex << std::setw(16) << std::setfill('0') << v;
-  return os.str();
 }
 
 // Angle between two vectors, accurate near 0 and pi.
@@ -180,53 +160,6 @@ struct Stats {
   double seconds = 0;
 };
 
-std::string cpu_model() {
-  std::ifstream in("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("model name", 0) == 0) {
-      const std::size_t colon = line.find(':');
-      if (colon != std::string::npos) {
-        std::size_t start = line.find_first_not_of(" \t", colon + 1);
-        return start == std::string::npos ? std::string() : line.substr(start);
-      }
-    }
-  }
-  return "unknown";
-}
-
-long cpu_count() {  // what nproc prints: the CPUs this process may run on
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  if (sched_getaffinity(0, sizeof(set), &set) == 0) return CPU_COUNT(&set);
-  return sysconf(_SC_NPROCESSORS_ONLN);
-}
-
-std::string compiler() {
-  std::string s = PNPKIT_BENCH_COMPILER;
-#if defined(__VERSION__)
-  const std::string v = __VERSION__;
-  if (s.find(v) == std::string::npos) s += " (" + v + ")";
-#endif
-  s += ", C++ " + std::to_string(__cplusplus);
-  return s;
-}
-
-// Quantile q of a sorted vector (nearest rank).
-double quantile(const std::vector<double>& sorted, double q) {
-  if (sorted.empty()) return std::numeric_limits<double>::quiet_NaN();
-  const double rank = std::ceil(q * static_cast<double>(sorted.size()));
-  std::size_t k = rank < 1 ? 0 : static_cast<std::size_t>(rank) - 1;
-  if (k >= sorted.size()) k = sorted.size() - 1;
-  return sorted[k];
-}
-
-double median(const std::vector<double>& sorted) {
-  if (sorted.empty()) return std::numeric_limits<double>::quiet_NaN();
-  const std::size_t n = sorted.size();
-  return n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
-}
-
 void print_matrix(std::ostream& os, const char* name, const Mat3& M) {
   os << "    " << name << " = [";
   for (int r = 0; r < 3; ++r) {
@@ -305,31 +238,6 @@ void dump_problem(std::ostream& os, std::uint64_t seed, const std::string& label
   }
   os.flags(flags);
   os.precision(prec);
-}
-
-// --- JSON (hand-written: numbers round-trip with 17 significant digits, non-finite -> null) --
-std::string json_number(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (char ch : s) {
-    const unsigned char c = static_cast<unsigned char>(ch);
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += ch;
-    } else if (c < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      out += buf;
-    } else {
-      out += ch;
-    }
-  }
-  return out + "\"";
 }
 
 struct Summary {
@@ -418,19 +326,6 @@ void usage(std::ostream& os) {
         "  --replay SEED  rebuild one problem from its problem seed (as listed) and print it\n";
 }
 
-bool parse_u64(const std::string& text, std::uint64_t& out) {
-  if (text.empty() || text[0] == '-') return false;
-  try {
-    std::size_t used = 0;
-    const unsigned long long v = std::stoull(text, &used, 0);
-    if (used != text.size()) return false;
-    out = static_cast<std::uint64_t>(v);
-    return true;
-  } catch (...) {
-    return false;
-  }
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -443,37 +338,19 @@ int main(int argc, char** argv) {
 
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
-    const auto value = [&](std::uint64_t& dst) {
-      if (i + 1 >= argc || !parse_u64(argv[i + 1], dst)) {
-        std::cerr << "error: " << arg << " needs a non-negative integer\n";
-        usage(std::cerr);
-        std::exit(2);
-      }
-      ++i;
-    };
     if (arg == "--problems") {
-      value(problems);
+      problems = u64_value(argc, argv, i, usage);
     } else if (arg == "--seed") {
-      value(run_seed);
+      run_seed = u64_value(argc, argv, i, usage);
     } else if (arg == "--dump") {
-      value(dump);
+      dump = u64_value(argc, argv, i, usage);
     } else if (arg == "--replay") {
-      value(replay_seed);
+      replay_seed = u64_value(argc, argv, i, usage);
       replay = true;
     } else if (arg == "--json") {
-      if (i + 1 >= argc) {
-        std::cerr << "error: --json needs a file name\n";
-        usage(std::cerr);
-        return 2;
-      }
-      json_path = argv[++i];
-    } else if (arg == "-h" || arg == "--help") {
-      usage(std::cout);
-      return 0;
+      json_path = file_value(argc, argv, i, usage);
     } else {
-      std::cerr << "error: unknown argument " << arg << "\n";
-      usage(std::cerr);
-      return 2;
+      other_argument(arg, usage);
     }
   }
 
@@ -566,12 +443,8 @@ int main(int argc, char** argv) {
   const auto met = [](bool b) { return b ? "met" : "NOT MET"; };
 
   std::cout << "pnpkit " << PNP_VERSION_STRING << " P3P accuracy benchmark\n";
-  std::cout << "  machine   : " << cpu_model() << ", nproc " << cpu_count() << "\n";
-  std::cout << "  compiler  : " << compiler() << ", build type " << PNPKIT_BENCH_BUILD_TYPE
-#ifdef NDEBUG
-            << ", NDEBUG"
-#endif
-            << "\n";
+  std::cout << "  machine   : " << machine_description() << "\n";
+  std::cout << "  compiler  : " << build_description() << "\n";
   std::cout << "  generator : lambda_twist_sample (tests/generators.hpp), run seed " << run_seed
             << ", problem i uses splitmix64(seed ^ splitmix64(i))\n";
   std::cout << "  solve     : pnpkit::solve(Problem, Options{}), rotation set (Def 2)\n";
@@ -659,12 +532,6 @@ int main(int argc, char** argv) {
     }
   }
 
-  if (!json_path.empty()) {
-    if (write_json(json_path, st, s)) {
-      std::cout << "\n  JSON summary written to " << json_path << "\n";
-    } else {
-      std::cerr << "error: cannot write " << json_path << "\n";
-    }
-  }
+  if (!json_path.empty()) report_json(json_path, write_json(json_path, st, s));
   return 0;
 }

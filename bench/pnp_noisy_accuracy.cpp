@@ -36,9 +36,9 @@
 #include <string>
 #include <vector>
 
-#include <sched.h>
 #include <unistd.h>
 
+#include "bench_common.hpp"
 #include "generators.hpp"
 #include "pnpkit/pnpkit.hpp"
 
@@ -48,15 +48,9 @@
 #include <opencv2/core/version.hpp>
 #endif
 
-#ifndef PNPKIT_BENCH_COMPILER
-#define PNPKIT_BENCH_COMPILER "unknown"
-#endif
-#ifndef PNPKIT_BENCH_BUILD_TYPE
-#define PNPKIT_BENCH_BUILD_TYPE "unknown"
-#endif
-
 namespace {
 
+using namespace pnpkit::bench;  // seeds, machine, statistics, parse_u64, JSON (bench_common.hpp)
 using pnpkit::Mat3;
 using pnpkit::Vec2;
 using pnpkit::Vec3;
@@ -70,13 +64,7 @@ constexpr double kGrossDeg = 5.0;
 constexpr std::size_t kMaxMessages = 3;
 constexpr double kPi = 3.14159265358979323846;
 
-// SplitMix64, as in p3p_accuracy.cpp: problem (n, i) replays alone from its own seed.
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
+// A per-problem seed (SplitMix64, bench_common.hpp): problem (n, i) replays alone from its own seed.
 std::uint64_t problem_seed(std::uint64_t run_seed, std::uint64_t n, std::uint64_t index) {
   return splitmix64(splitmix64(run_seed) ^ splitmix64(n * 0x100000000ull + index));
 }
@@ -125,21 +113,6 @@ void note(Record& r, const std::string& msg) {
   if (r.messages.size() < kMaxMessages) r.messages.push_back(msg);
 }
 
-double median_of(std::vector<double> v) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(v.begin(), v.end());
-  const std::size_t k = v.size();
-  return k % 2 ? v[k / 2] : 0.5 * (v[k / 2 - 1] + v[k / 2]);
-}
-double quantile_of(std::vector<double> v, double q) {  // nearest rank
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(v.begin(), v.end());
-  const double rank = std::ceil(q * static_cast<double>(v.size()));
-  std::size_t k = rank < 1 ? 0 : static_cast<std::size_t>(rank) - 1;
-  if (k >= v.size()) k = v.size() - 1;
-  return v[k];
-}
-
 void summarize(Record& r) {
   r.med_rot = median_of(r.rot_deg);
   r.p90_rot = quantile_of(r.rot_deg, 0.9);
@@ -165,12 +138,6 @@ void add_pose(Record& r, const Sample& s, const Mat3& R, const Vec3& t) {
 using Clock = std::chrono::steady_clock;
 double micros_since(Clock::time_point start, Clock::time_point stop) {
   return std::chrono::duration<double, std::micro>(stop - start).count();
-}
-
-std::string hex(std::uint64_t v) {
-  std::ostringstream os;
-  os << "0x" << std::hex << std::setw(16) << std::setfill('0') << v;
-  return os.str();
 }
 
 // --- pnpkit ------------------------------------------------------------------------------------
@@ -256,38 +223,7 @@ void run_opencv(Record& r, const Sample& s, const CvInput& in, int flag, std::ui
 #endif
 
 // --- machine -----------------------------------------------------------------------------------
-std::string cpu_model() {
-  std::ifstream in("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("model name", 0) == 0) {
-      const std::size_t colon = line.find(':');
-      if (colon != std::string::npos) {
-        const std::size_t start = line.find_first_not_of(" \t", colon + 1);
-        return start == std::string::npos ? std::string() : line.substr(start);
-      }
-    }
-  }
-  return "unknown";
-}
-
-long cpu_count() {  // what nproc prints: the CPUs this process may run on
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  if (sched_getaffinity(0, sizeof(set), &set) == 0) return CPU_COUNT(&set);
-  return sysconf(_SC_NPROCESSORS_ONLN);
-}
 long cpus_online() { return sysconf(_SC_NPROCESSORS_ONLN); }
-
-std::string compiler() {
-  std::string s = PNPKIT_BENCH_COMPILER;
-#if defined(__VERSION__)
-  const std::string v = __VERSION__;
-  if (s.find(v) == std::string::npos) s += " (" + v + ")";
-#endif
-  s += ", C++ " + std::to_string(__cplusplus);
-  return s;
-}
 
 std::string opencv_version() {
 #ifdef PNPKIT_HAVE_OPENCV
@@ -295,31 +231,6 @@ std::string opencv_version() {
 #else
   return "";
 #endif
-}
-
-// --- JSON --------------------------------------------------------------------------------------
-std::string json_number(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (char ch : s) {
-    const unsigned char c = static_cast<unsigned char>(ch);
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += ch;
-    } else if (c < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      out += buf;
-    } else {
-      out += ch;
-    }
-  }
-  return out + "\"";
 }
 
 struct Verdict {
@@ -390,19 +301,6 @@ void usage(std::ostream& os) {
         "  --sizes LIST   comma-separated n values, each >= 4 (default 4,6,10,50,200)\n";
 }
 
-bool parse_u64(const std::string& text, std::uint64_t& out) {
-  if (text.empty() || text[0] == '-') return false;
-  try {
-    std::size_t used = 0;
-    const unsigned long long v = std::stoull(text, &used, 0);
-    if (used != text.size()) return false;
-    out = static_cast<std::uint64_t>(v);
-    return true;
-  } catch (...) {
-    return false;
-  }
-}
-
 bool parse_sizes(const std::string& text, std::vector<int>& out) {
   out.clear();
   std::stringstream ss(text);
@@ -437,36 +335,18 @@ int main(int argc, char** argv) {
 
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
-    if (arg == "--problems" || arg == "--seed") {
-      std::uint64_t v = 0;
-      if (i + 1 >= argc || !parse_u64(argv[i + 1], v)) {
-        std::cerr << "error: " << arg << " needs a non-negative integer\n";
-        usage(std::cerr);
-        return 2;
-      }
-      ++i;
-      (arg == "--problems" ? problems : run_seed) = v;
+    if (arg == "--problems") {
+      problems = u64_value(argc, argv, i, usage);
+    } else if (arg == "--seed") {
+      run_seed = u64_value(argc, argv, i, usage);
     } else if (arg == "--json") {
-      if (i + 1 >= argc) {
-        std::cerr << "error: --json needs a file name\n";
-        usage(std::cerr);
-        return 2;
-      }
-      json_path = argv[++i];
+      json_path = file_value(argc, argv, i, usage);
     } else if (arg == "--sizes") {
-      if (i + 1 >= argc || !parse_sizes(argv[i + 1], sizes)) {
-        std::cerr << "error: --sizes needs a comma-separated list of integers >= 4\n";
-        usage(std::cerr);
-        return 2;
-      }
+      if (i + 1 >= argc || !parse_sizes(argv[i + 1], sizes))
+        usage_error("--sizes needs a comma-separated list of integers >= 4", usage);
       ++i;
-    } else if (arg == "-h" || arg == "--help") {
-      usage(std::cout);
-      return 0;
     } else {
-      std::cerr << "error: unknown argument " << arg << "\n";
-      usage(std::cerr);
-      return 2;
+      other_argument(arg, usage);
     }
   }
 
@@ -532,13 +412,8 @@ int main(int argc, char** argv) {
   }
 
   std::cout << "pnpkit " << PNP_VERSION_STRING << " PnP accuracy under pixel noise (n >= 4)\n";
-  std::cout << "  machine  : " << cpu_model() << ", nproc " << cpu_count() << " (" << cpus_online()
-            << " online)\n";
-  std::cout << "  compiler : " << compiler() << ", build type " << PNPKIT_BENCH_BUILD_TYPE
-#ifdef NDEBUG
-            << ", NDEBUG"
-#endif
-            << "\n";
+  std::cout << "  machine  : " << machine_description() << " (" << cpus_online() << " online)\n";
+  std::cout << "  compiler : " << build_description() << "\n";
   std::cout << "  opencv   : "
             << (opencv_version().empty() ? std::string("not built (no OpenCV found): pnpkit alone")
                                          : opencv_version() + ", cv::setNumThreads(1)")
@@ -594,12 +469,6 @@ int main(int argc, char** argv) {
               << " no pose), first: " << r.messages.front() << "\n";
   }
 
-  if (!json_path.empty()) {
-    if (write_json(json_path, problems, run_seed, seconds, records, verdicts)) {
-      std::cout << "\n  JSON summary written to " << json_path << "\n";
-    } else {
-      std::cerr << "error: cannot write " << json_path << "\n";
-    }
-  }
+  if (!json_path.empty()) report_json(json_path, write_json(json_path, problems, run_seed, seconds, records, verdicts));
   return 0;
 }

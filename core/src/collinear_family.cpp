@@ -45,9 +45,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <string>
 
+#include "linear_algebra.hpp"
 #include "linear_pose.hpp"
 
 namespace pnpkit {
@@ -64,19 +64,6 @@ constexpr double kRankGap = 1e-10;
 // The optical centre is on the line when rho is below this share of the points' extent.
 constexpr double kOnLine = 1e-12;
 
-std::string number(double v) {
-  std::ostringstream os;
-  os.precision(3);
-  os << v;
-  return os.str();
-}
-
-Mat3 skew(const Vec3& v) {
-  Mat3 K;
-  K << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return K;
-}
-
 // The camera-frame line P(s) = P0 + s d (|d| = 1) through the points X_i b_i, given their
 // coordinates s_i along it: the null vector of b_i x (P0 + s_i d) = 0. False when the rays do
 // not determine it.
@@ -91,7 +78,7 @@ bool camera_line(const std::vector<Vec3>& bearings, const std::vector<double>& s
   if (!(rms > 0)) return false;
   Eigen::Matrix<double, Eigen::Dynamic, 6> A(static_cast<Eigen::Index>(3 * n), 6);
   for (size_t i = 0; i < n; ++i) {
-    const Mat3 K = skew(bearings[i]);
+    const Mat3 K = detail::skew(bearings[i]);
     const double si = (s[i] - mean) / rms;
     const Eigen::Index row = static_cast<Eigen::Index>(3 * i);
     A.block<3, 3>(row, 0) = K;
@@ -106,15 +93,9 @@ bool camera_line(const std::vector<Vec3>& bearings, const std::vector<double>& s
   if (!std::isfinite(scale)) return false;
   C *= scale;
   D *= scale;
-  int votes = 0;
-  double weight = 0;
-  for (size_t i = 0; i < n; ++i) {
-    const Vec3 X = C + ((s[i] - mean) / rms) * D;
-    const double c = bearings[i].dot(X);
-    votes += c > 0 ? 1 : (c < 0 ? -1 : 0);
-    weight += c / std::max(X.norm(), 1e-300);
-  }
-  if (votes < 0 || (votes == 0 && weight < 0)) {
+  detail::DepthSignVote vote;
+  for (size_t i = 0; i < n; ++i) vote.add(bearings[i], C + ((s[i] - mean) / rms) * D);
+  if (vote.flip()) {
     C = -C;
     D = -D;
   }
@@ -144,8 +125,8 @@ Outcome<Family> collinear_family(const Normalized& p) {
   if (!(sv[0] > 0)) return O::failure(Status::degenerate_configuration, "all control points coincide");
   if (sv[1] > kNotCollinear * sv[0])
     return O::failure(Status::degenerate_configuration,
-                      "the control points are not collinear (their spread off the best line is " + number(sv[1] / sv[0]) +
-                          " of their extent): Theorem 6 needs them on one line");
+                      "the control points are not collinear (their spread off the best line is " +
+                          detail::number(sv[1] / sv[0]) + " of their extent): Theorem 6 needs them on one line");
 
   Vec3 u = svd.matrixV().col(0);
   size_t far = 0;

@@ -44,14 +44,13 @@
 // angle. On noisy data with an oblique view the twin is the other local minimum of the
 // reprojection error, to be refined; on exact data it is not a solution.
 #include <Eigen/Geometry>
-#include <Eigen/LU>
 #include <Eigen/SVD>
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <string>
 
+#include "linear_algebra.hpp"
 #include "linear_pose.hpp"
 
 namespace pnpkit::linear {
@@ -67,13 +66,6 @@ constexpr double kOnLine = 1e-9;
 constexpr double kRankGap = 1e-10;
 // Fronto-parallel: the sine of the angle between the plane normal and the line of sight.
 constexpr double kFrontoParallel = 1e-9;
-
-std::string number(double v) {
-  std::ostringstream os;
-  os.precision(3);
-  os << v;
-  return os.str();
-}
 
 // The plane's frame: centroid, the rotation B = [e1 e2 e3] (e3 the normal) and the singular values
 // of the centred points.
@@ -97,70 +89,6 @@ PlaneFrame plane_frame(const std::vector<Vec3>& M) {
   f.basis.col(1) = svd.matrixV().col(1);
   f.basis.col(2) = f.basis.col(0).cross(f.basis.col(1)).normalized();
   return f;
-}
-
-// Right-handed orthonormal rows (x, y, z) with z given (unit): a rotation Q with Q z = e_z.
-Mat3 frame_with_z(const Vec3& z) {
-  Eigen::Index k = 0;
-  z.cwiseAbs().minCoeff(&k);
-  const Vec3 x = z.cross(Vec3::Unit(k)).normalized();
-  Mat3 Q;
-  Q.row(0) = x.transpose();
-  Q.row(1) = z.cross(x).transpose();
-  Q.row(2) = z.transpose();
-  return Q;
-}
-
-// Hartley-style conditioning of the rays, m'_i = T m_i (see the header comment), and how many rows
-// of m'_i x (...) = 0 each point contributes.
-struct ConditionedRays {
-  std::vector<Vec3> rays;
-  Mat3 T = Mat3::Identity();
-  int rows = 2;
-};
-
-ConditionedRays condition_rays(const Normalized& p) {
-  ConditionedRays c;
-  const size_t n = static_cast<size_t>(p.n);
-  const double dn = static_cast<double>(n);
-  c.rays.resize(n);
-  if (p.image_kind != ImageKind::bearings) {
-    c.rows = 2;
-    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-    for (size_t i = 0; i < n; ++i) mean += p.rays[i].head<2>() / dn;
-    double spread = 0;
-    for (size_t i = 0; i < n; ++i) spread += (p.rays[i].head<2>() - mean).norm() / dn;
-    const double s = spread > 0 ? std::sqrt(2.0) / spread : 1.0;
-    c.T << s, 0, -s * mean.x(), 0, s, -s * mean.y(), 0, 0, 1;
-  } else {
-    c.rows = 3;
-    Vec3 mean = Vec3::Zero();
-    for (size_t i = 0; i < n; ++i) mean += p.bearings[i] / dn;
-    const Mat3 Q = mean.norm() > 1e-6 ? frame_with_z(mean.normalized()) : Mat3::Identity();
-    double lateral = 0, axial = 0;
-    for (size_t i = 0; i < n; ++i) {
-      const Vec3 b = Q * p.bearings[i];
-      lateral += b.head<2>().norm() / dn;
-      axial += std::abs(b.z()) / dn;
-    }
-    const double s = lateral > 0 ? std::clamp(std::sqrt(2.0) * axial / lateral, 1.0, 1e8) : 1.0;
-    c.T = Eigen::Vector3d(s, s, 1).asDiagonal() * Q;
-  }
-  for (size_t i = 0; i < n; ++i) c.rays[i] = c.T * (p.image_kind == ImageKind::bearings ? p.bearings[i] : p.rays[i]);
-  return c;
-}
-
-Mat3 skew(const Vec3& v) {
-  Mat3 K;
-  K << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return K;
-}
-
-// The nearest rotation (Frobenius norm) to A.
-Mat3 nearest_rotation(const Mat3& A) {
-  const Eigen::JacobiSVD<Mat3> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const double d = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
-  return svd.matrixU() * Eigen::Vector3d(1, 1, d).asDiagonal() * svd.matrixV().transpose();
 }
 
 // The first line, among those through two of M[0], M[1], M[2], that holds at least n - 1 points:
@@ -194,8 +122,7 @@ std::string point_list(const std::vector<int>& idx) {
 
 Outcome<Pose> solve_coplanar(const Normalized& p) {
   using O = Outcome<Pose>;
-  if (!p.has_points || p.object_points.size() != static_cast<size_t>(p.n) || p.rays.size() != static_cast<size_t>(p.n) ||
-      p.bearings.size() != static_cast<size_t>(p.n))
+  if (!detail::has_points_and_rays(p))
     return O::failure(Status::invalid_input, "the coplanar route needs object points and their image rays");
   if (p.n < 4)
     return O::failure(Status::invalid_count,
@@ -207,7 +134,8 @@ Outcome<Pose> solve_coplanar(const Normalized& p) {
   if (frame.singular[2] > kNotCoplanar * extent)
     return O::failure(Status::degenerate_configuration,
                       "the control points are not coplanar (their spread off the best plane is " +
-                          number(frame.singular[2] / extent) + " of their extent): Theorem 5 needs them in one plane");
+                          detail::number(frame.singular[2] / extent) +
+                          " of their extent): Theorem 5 needs them in one plane");
   double scale = 0;
   for (const Vec3& m : p.object_points) scale = std::max(scale, (m - frame.centroid).norm());
   const std::vector<int> on_line = crowded_line(p.object_points, scale);
@@ -238,20 +166,11 @@ Outcome<Pose> solve_coplanar(const Normalized& p) {
   const double sq = std::sqrt(2.0) / spread;  // spread > 0: the points span a plane
   Mat3 Tq;
   Tq << sq, 0, -sq * mean.x(), 0, sq, -sq * mean.y(), 0, 0, 1;
-  const ConditionedRays rays = condition_rays(p);
+  const detail::ConditionedRays rays = detail::condition_rays(p);
 
-  // Rows of m'_i x (H' q'_i) = 0 in the row-major entries of H': coefficient of H'(k, j) in row r
-  // is [m'_i]x(r, k) q'_i(j).
-  const Eigen::Index rows = std::max<Eigen::Index>(static_cast<Eigen::Index>(n) * rays.rows, 9);
-  Eigen::Matrix<double, Eigen::Dynamic, 9> A = Eigen::Matrix<double, Eigen::Dynamic, 9>::Zero(rows, 9);
-  for (size_t i = 0; i < n; ++i) {
-    const Mat3 K = skew(rays.rays[i]);
-    const Vec3 qn = Tq * q[i];
-    for (int r = 0; r < rays.rows; ++r) {
-      const Eigen::Index row = static_cast<Eigen::Index>(i) * rays.rows + r;
-      for (int k = 0; k < 3; ++k) A.block<1, 3>(row, 3 * k) = K(r, k) * qn.transpose();
-    }
-  }
+  // Rows of m'_i x (H' q'_i) = 0 in the row-major entries of H'.
+  const Eigen::Matrix<double, Eigen::Dynamic, 9> A =
+      detail::cross_product_rows<3>(rays, [&](size_t i) -> Vec3 { return Tq * q[i]; });
   const Eigen::JacobiSVD<Eigen::Matrix<double, Eigen::Dynamic, 9>> svd(A, Eigen::ComputeFullV);
   const auto& sv = svd.singularValues();
   if (!(sv[7] > kRankGap * sv[0]))
@@ -268,21 +187,15 @@ Outcome<Pose> solve_coplanar(const Normalized& p) {
   if (!(norms > 0) || !std::isfinite(norms))
     return O::failure(Status::degenerate_configuration, "the homography has a vanishing rotation part");
   H /= norms;
-  int votes = 0;
-  double weight = 0;
-  for (size_t i = 0; i < n; ++i) {
-    const Vec3 Hq = H * q[i];
-    const double c = p.bearings[i].dot(Hq);
-    votes += c > 0 ? 1 : (c < 0 ? -1 : 0);
-    weight += c / std::max(Hq.norm(), 1e-300);
-  }
-  if (votes < 0 || (votes == 0 && weight < 0)) H = -H;
+  detail::DepthSignVote vote;
+  for (size_t i = 0; i < n; ++i) vote.add(p.bearings[i], H * q[i]);
+  if (vote.flip()) H = -H;
 
   Mat3 Rp;
   Rp.col(0) = H.col(0);
   Rp.col(1) = H.col(1);
   Rp.col(2) = H.col(0).cross(H.col(1));
-  Rp = nearest_rotation(Rp);
+  Rp = detail::nearest_rotation(Rp);
   Pose pose;
   pose.R = Rp * frame.basis.transpose();
   pose.t = H.col(2) - pose.R * frame.centroid;
@@ -307,23 +220,16 @@ std::optional<Pose> planar_ambiguity_twin(const Normalized& p, const Pose& pose)
   Pose twin;
   const Mat3 I = Mat3::Identity();
   twin.R = (2 * v * v.transpose() - I) * pose.R * (2 * e3 * e3.transpose() - I);
-  twin.R = nearest_rotation(twin.R);  // clears rounding only
+  twin.R = detail::nearest_rotation(twin.R);  // clears rounding only
   const Vec3 t0 = Pc - twin.R * frame.centroid;
 
   // t' = argmin sum_i w_i |(I - b_i b_i^T)(R' M_i + t')|^2, w_i = 1 / |R' M_i + t0|^2.
-  Mat3 normal = Mat3::Zero();
-  Vec3 rhs = Vec3::Zero();
+  detail::WeightedTranslation fit;
   for (size_t i = 0; i < static_cast<size_t>(p.n); ++i) {
-    const Vec3& b = p.bearings[i];
     const Vec3 RM = twin.R * p.object_points[i];
-    const double d2 = (RM + t0).squaredNorm();
-    if (!(d2 > 0)) continue;
-    const Mat3 Qi = (I - b * b.transpose()) / d2;
-    normal += Qi;
-    rhs -= Qi * RM;
+    fit.add(p.bearings[i], RM, (RM + t0).squaredNorm());
   }
-  const Eigen::FullPivLU<Mat3> lu(normal);
-  twin.t = lu.isInvertible() ? Vec3(lu.solve(rhs)) : t0;
+  twin.t = fit.solve().value_or(t0);
   if (!twin.t.allFinite()) twin.t = t0;
   if (!twin.R.allFinite() || !twin.t.allFinite()) return std::nullopt;
   return twin;

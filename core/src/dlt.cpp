@@ -24,14 +24,14 @@
 // null vector: not all but one point coplanar, no coincident rays, the optical centre not on a
 // twisted cubic through the points). On exact data the pose is exact to about 1e-12.
 #include <Eigen/Geometry>
-#include <Eigen/LU>
 #include <Eigen/SVD>
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
+#include <optional>
 #include <string>
 
+#include "linear_algebra.hpp"
 #include "linear_pose.hpp"
 
 namespace pnpkit::linear {
@@ -45,83 +45,11 @@ constexpr double kCoplanar = 1e-9;
 // largest, falls below this.
 constexpr double kRankGap = 1e-10;
 
-std::string number(double v) {
-  std::ostringstream os;
-  os.precision(3);
-  os << v;
-  return os.str();
-}
-
-// Right-handed orthonormal rows (x, y, z) with z given (unit): a rotation Q with Q z = e_z.
-Mat3 frame_with_z(const Vec3& z) {
-  Eigen::Index k = 0;
-  z.cwiseAbs().minCoeff(&k);
-  const Vec3 x = z.cross(Vec3::Unit(k)).normalized();
-  Mat3 Q;
-  Q.row(0) = x.transpose();
-  Q.row(1) = z.cross(x).transpose();
-  Q.row(2) = z.transpose();
-  return Q;
-}
-
-// Hartley-style conditioning of the rays, m'_i = T m_i (see the header comment), and how many rows
-// of m'_i x (...) = 0 each point contributes.
-struct ConditionedRays {
-  std::vector<Vec3> rays;
-  Mat3 T = Mat3::Identity();
-  int rows = 2;
-};
-
-ConditionedRays condition_rays(const Normalized& p) {
-  ConditionedRays c;
-  const size_t n = static_cast<size_t>(p.n);
-  const double dn = static_cast<double>(n);
-  c.rays.resize(n);
-  if (p.image_kind != ImageKind::bearings) {
-    c.rows = 2;
-    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-    for (size_t i = 0; i < n; ++i) mean += p.rays[i].head<2>() / dn;
-    double spread = 0;
-    for (size_t i = 0; i < n; ++i) spread += (p.rays[i].head<2>() - mean).norm() / dn;
-    const double s = spread > 0 ? std::sqrt(2.0) / spread : 1.0;
-    c.T << s, 0, -s * mean.x(), 0, s, -s * mean.y(), 0, 0, 1;
-  } else {
-    c.rows = 3;
-    Vec3 mean = Vec3::Zero();
-    for (size_t i = 0; i < n; ++i) mean += p.bearings[i] / dn;
-    const Mat3 Q = mean.norm() > 1e-6 ? frame_with_z(mean.normalized()) : Mat3::Identity();
-    double lateral = 0, axial = 0;
-    for (size_t i = 0; i < n; ++i) {
-      const Vec3 b = Q * p.bearings[i];
-      lateral += b.head<2>().norm() / dn;
-      axial += std::abs(b.z()) / dn;
-    }
-    const double s = lateral > 0 ? std::clamp(std::sqrt(2.0) * axial / lateral, 1.0, 1e8) : 1.0;
-    c.T = Eigen::Vector3d(s, s, 1).asDiagonal() * Q;
-  }
-  for (size_t i = 0; i < n; ++i) c.rays[i] = c.T * (p.image_kind == ImageKind::bearings ? p.bearings[i] : p.rays[i]);
-  return c;
-}
-
-Mat3 skew(const Vec3& v) {
-  Mat3 K;
-  K << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return K;
-}
-
-// The nearest rotation (Frobenius norm) to A.
-Mat3 nearest_rotation(const Mat3& A) {
-  const Eigen::JacobiSVD<Mat3> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const double d = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
-  return svd.matrixU() * Eigen::Vector3d(1, 1, d).asDiagonal() * svd.matrixV().transpose();
-}
-
 }  // namespace
 
 Outcome<Pose> solve_dlt(const Normalized& p) {
   using O = Outcome<Pose>;
-  if (!p.has_points || p.object_points.size() != static_cast<size_t>(p.n) || p.rays.size() != static_cast<size_t>(p.n) ||
-      p.bearings.size() != static_cast<size_t>(p.n))
+  if (!detail::has_points_and_rays(p))
     return O::failure(Status::invalid_input, "the DLT needs object points and their image rays");
   if (p.n < 6) return O::failure(Status::invalid_count, "the DLT needs at least 6 points; got " + std::to_string(p.n));
   const size_t n = static_cast<size_t>(p.n);
@@ -144,27 +72,18 @@ Outcome<Pose> solve_dlt(const Normalized& p) {
                       "turns freely about their line (Theorem 6)");
   if (shape[2] <= kCoplanar * shape[0])
     return O::failure(Status::degenerate_configuration,
-                      "the control points are coplanar (spread off their plane " + number(shape[2] / shape[0]) +
+                      "the control points are coplanar (spread off their plane " + detail::number(shape[2] / shape[0]) +
                           " of their extent): the DLT's 12 unknowns are not determined; the coplanar route "
                           "(Theorem 5) applies");
   const double sM = std::sqrt(3.0) / spread;
   Eigen::Matrix4d TM = Eigen::Matrix4d::Identity();
   TM.topLeftCorner<3, 3>() *= sM;
   TM.topRightCorner<3, 1>() = -sM * centroid;
-  const ConditionedRays rays = condition_rays(p);
+  const detail::ConditionedRays rays = detail::condition_rays(p);
 
-  // Rows of m'_i x (P' M'_i) = 0 in the row-major entries of P': coefficient of P'(k, j) in row r
-  // is [m'_i]x(r, k) M'_i(j).
-  const Eigen::Index rows = std::max<Eigen::Index>(static_cast<Eigen::Index>(n) * rays.rows, 12);
-  Eigen::Matrix<double, Eigen::Dynamic, 12> A = Eigen::Matrix<double, Eigen::Dynamic, 12>::Zero(rows, 12);
-  for (size_t i = 0; i < n; ++i) {
-    const Mat3 K = skew(rays.rays[i]);
-    const Eigen::Vector4d Mn = TM * p.object_points[i].homogeneous();
-    for (int r = 0; r < rays.rows; ++r) {
-      const Eigen::Index row = static_cast<Eigen::Index>(i) * rays.rows + r;
-      for (int k = 0; k < 3; ++k) A.block<1, 4>(row, 4 * k) = K(r, k) * Mn.transpose();
-    }
-  }
+  // Rows of m'_i x (P' M'_i) = 0 in the row-major entries of P'.
+  const Eigen::Matrix<double, Eigen::Dynamic, 12> A = detail::cross_product_rows<4>(
+      rays, [&](size_t i) -> Eigen::Vector4d { return TM * p.object_points[i].homogeneous(); });
   const Eigen::JacobiSVD<Eigen::Matrix<double, Eigen::Dynamic, 12>> svd(A, Eigen::ComputeFullV);
   const auto& sv = svd.singularValues();
   if (!(sv[10] > kRankGap * sv[0]))
@@ -181,37 +100,24 @@ Outcome<Pose> solve_dlt(const Normalized& p) {
   if (!(std::abs(det) > 0) || !std::isfinite(det))
     return O::failure(Status::degenerate_configuration, "the DLT's rotation block is singular: the rays do not fix a pose");
   P /= std::cbrt(std::abs(det));
-  int votes = 0;
-  double weight = 0;
-  for (size_t i = 0; i < n; ++i) {
-    const Vec3 X = P * p.object_points[i].homogeneous();
-    const double c = p.bearings[i].dot(X);
-    votes += c > 0 ? 1 : (c < 0 ? -1 : 0);
-    weight += c / std::max(X.norm(), 1e-300);
-  }
-  if (votes < 0 || (votes == 0 && weight < 0)) P = -P;
+  detail::DepthSignVote vote;
+  for (size_t i = 0; i < n; ++i) vote.add(p.bearings[i], P * p.object_points[i].homogeneous());
+  if (vote.flip()) P = -P;
   if (P.leftCols<3>().determinant() < 0)
     return O::failure(Status::degenerate_configuration,
                       "with positive depths the DLT fits a reflection (det < 0), not a rotation: no Def 2 pose "
                       "explains these rays linearly");
 
   Pose pose;
-  pose.R = nearest_rotation(P.leftCols<3>());
+  pose.R = detail::nearest_rotation(P.leftCols<3>());
   // t = argmin sum_i w_i |(I - b_i b_i^T)(R M_i + t)|^2, w_i = 1 / |P (M_i, 1)|^2.
-  Mat3 normal = Mat3::Zero();
-  Vec3 rhs = Vec3::Zero();
-  for (size_t i = 0; i < n; ++i) {
-    const Vec3& b = p.bearings[i];
-    const double d2 = (P * p.object_points[i].homogeneous()).squaredNorm();
-    if (!(d2 > 0)) continue;
-    const Mat3 Qi = (Mat3::Identity() - b * b.transpose()) / d2;
-    normal += Qi;
-    rhs -= Qi * (pose.R * p.object_points[i]);
-  }
-  const Eigen::FullPivLU<Mat3> lu(normal);
-  if (!lu.isInvertible())
+  detail::WeightedTranslation fit;
+  for (size_t i = 0; i < n; ++i)
+    fit.add(p.bearings[i], pose.R * p.object_points[i], (P * p.object_points[i].homogeneous()).squaredNorm());
+  const std::optional<Vec3> t = fit.solve();
+  if (!t)
     return O::failure(Status::degenerate_configuration, "all rays are parallel: the translation is not determined");
-  pose.t = lu.solve(rhs);
+  pose.t = *t;
   if (!pose.R.allFinite() || !pose.t.allFinite())
     return O::failure(Status::internal_error, "the DLT pose is not finite");
   return O{pose, {}};

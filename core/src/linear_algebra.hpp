@@ -1,7 +1,7 @@
 // Small helpers shared by the linear routes of Section 6 (coplanar.cpp, dlt.cpp,
 // collinear_family.cpp): ray conditioning for the homogeneous systems m_i x (...) = 0, the cross
-// product matrix, the nearest rotation, the positive-depth sign vote and the weighted
-// re-solve of t given R. Internal: not part of the installed API.
+// product matrix and the stacked rows of those systems, the nearest rotation, the positive-depth
+// sign vote and the weighted re-solve of t given R. Internal: not part of the installed API.
 #ifndef PNPKIT_LINEAR_ALGEBRA_HPP
 #define PNPKIT_LINEAR_ALGEBRA_HPP
 
@@ -20,6 +20,13 @@
 #include "pnpkit/pnpkit.hpp"
 
 namespace pnpkit::linear::detail {
+
+// Whether p carries its n object points with their rays and bearings, as the coplanar route and
+// the DLT need.
+inline bool has_points_and_rays(const Normalized& p) {
+  const size_t n = static_cast<size_t>(p.n);
+  return p.has_points && p.object_points.size() == n && p.rays.size() == n && p.bearings.size() == n;
+}
 
 // A number for a message, to 3 significant digits.
 inline std::string number(double v) {
@@ -89,6 +96,27 @@ inline Mat3 skew(const Vec3& v) {
   Mat3 K;
   K << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
   return K;
+}
+
+// The homogeneous system m'_i x (X v_i) = 0 in the row-major entries of a 3 x D matrix X (the
+// homography, D = 3, or the projection, D = 4), with m'_i the conditioned rays and v_i = point(i)
+// the conditioned D-vector of point i: the coefficient of X(k, j) in row r of point i is
+// [m'_i]x(r, k) v_i(j), rays.rows rows per point. Zero rows pad it to at least 3D rows, so that a
+// full SVD has all 3D right singular vectors.
+template <int D, class Point>
+Eigen::Matrix<double, Eigen::Dynamic, 3 * D> cross_product_rows(const ConditionedRays& rays, Point point) {
+  const size_t n = rays.rays.size();
+  const Eigen::Index rows = std::max<Eigen::Index>(static_cast<Eigen::Index>(n) * rays.rows, 3 * D);
+  Eigen::Matrix<double, Eigen::Dynamic, 3 * D> A = Eigen::Matrix<double, Eigen::Dynamic, 3 * D>::Zero(rows, 3 * D);
+  for (size_t i = 0; i < n; ++i) {
+    const Mat3 K = skew(rays.rays[i]);
+    const Eigen::Matrix<double, D, 1> v = point(i);
+    for (int r = 0; r < rays.rows; ++r) {
+      const Eigen::Index row = static_cast<Eigen::Index>(i) * rays.rows + r;
+      for (int k = 0; k < 3; ++k) A.template block<1, D>(row, D * k) = K(r, k) * v.transpose();
+    }
+  }
+  return A;
 }
 
 // The nearest rotation (Frobenius norm) to A.
