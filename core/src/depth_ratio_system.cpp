@@ -71,6 +71,7 @@
 #include <vector>
 
 #include "pnpkit/pnpkit.hpp"
+#include "quartic.hpp"
 
 namespace pnpkit {
 
@@ -91,15 +92,6 @@ constexpr double kEps = std::numeric_limits<double>::epsilon();
 // on 120000 random problems (n = 4, 5, 8, images and bearings), while the smallest true singular
 // value seen stayed above 60 times the threshold.
 constexpr double kRowError = 1e4 * kEps;
-
-// Polynomial products, ascending coefficients.
-template <size_t P, size_t Q>
-std::array<double, P + Q - 1> mul(const std::array<double, P>& p, const std::array<double, Q>& q) {
-  std::array<double, P + Q - 1> out{};
-  for (size_t a = 0; a < P; ++a)
-    for (size_t b = 0; b < Q; ++b) out[a + b] += p[a] * q[b];
-  return out;
-}
 
 // out += f * p, p of degree <= 4.
 template <size_t P>
@@ -266,10 +258,10 @@ Outcome<DepthRatioQuartics> depth_ratio_quartics(const Normalized& problem) {
       for (int a = 0; a < 3; ++a)
         for (int b = 0; b < 3; ++b) row[a + b] += P[i][a].dot(P[j][b]);
     } else {
-      add_scaled(row, g(i, j), mul(N[i], N[j]));
-      add_scaled(row, -g(0, i), mul(N[i], S[j]));
-      add_scaled(row, -g(0, j), mul(N[j], S[i]));
-      add_scaled(row, g(0, 0), mul(S[i], S[j]));
+      add_scaled(row, g(i, j), poly::multiply(N[i], N[j]));
+      add_scaled(row, -g(0, i), poly::multiply(N[i], S[j]));
+      add_scaled(row, -g(0, j), poly::multiply(N[j], S[i]));
+      add_scaled(row, g(0, 0), poly::multiply(S[i], S[j]));
     }
     return row;
   };
@@ -281,7 +273,7 @@ Outcome<DepthRatioQuartics> depth_ratio_quartics(const Normalized& problem) {
   // Singles: P_i . P_i - k_i |u|^2 (m_i.u)^2, k_i = d1i^2 / d12^2.
   for (int i = 2; i < n; ++i) {
     std::array<double, 5> row = left_side(i, i);
-    add_scaled(row, -d(0, i) * d(0, i) / d12s, mul(U, mul(S[i], S[i])));
+    add_scaled(row, -d(0, i) * d(0, i) / d12s, poly::multiply(U, poly::multiply(S[i], S[i])));
     normalize_row(row);
     out.coefficients.push_back(row);
     out.equations.emplace_back(i, i);
@@ -291,7 +283,7 @@ Outcome<DepthRatioQuartics> depth_ratio_quartics(const Normalized& problem) {
     for (int j = i + 1; j < n; ++j) {
       std::array<double, 5> row = left_side(i, j);
       add_scaled(row, -(d(0, i) * d(0, i) + d(0, j) * d(0, j) - d(i, j) * d(i, j)) / (2 * d12s),
-                 mul(U, mul(S[i], S[j])));
+                 poly::multiply(U, poly::multiply(S[i], S[j])));
       normalize_row(row);
       out.coefficients.push_back(row);
       out.equations.emplace_back(i, j);

@@ -8,15 +8,6 @@ namespace pnpkit::p3p {
 
 namespace {
 
-// Products of polynomials in ascending coefficients.
-template <size_t P, size_t Q>
-std::array<double, P + Q - 1> multiply(const std::array<double, P>& p, const std::array<double, Q>& q) {
-  std::array<double, P + Q - 1> out{};
-  for (size_t i = 0; i < P; ++i)
-    for (size_t j = 0; j < Q; ++j) out[i + j] += p[i] * q[j];
-  return out;
-}
-
 // The polynomials of (5.5), for unit rays, in the shifted unknowns z = y2 - 1 and w = y3 - 1, and
 // with cos theta_ij = 1 - q_ij / 2. For a small, distant triangle every depth ratio is near 1 and
 // every cosine near 1, and the coefficients in y2 would be differences of numbers near 1. Here
@@ -47,10 +38,10 @@ struct Elimination {
   poly::Quartic E() const {
     // D = N - m3.u, whose constant and linear terms are small: c12 - c23 = (q23 - q12) / 2.
     const std::array<double, 3> D{A * q.q12 - q.q12 / 2 - (q.q13 - q.q23) / 2, A * q.q12 + (q.q23 - q.q12) / 2, A};
-    const std::array<double, 3> S2 = multiply(S(), S());
-    const poly::Quartic DD = multiply(D, D);
-    const poly::Quartic NS = multiply(N_coefficients(), std::array<double, 3>{S()[0], S()[1], 0.0});
-    const poly::Quartic US2 = multiply(U(), S2);
+    const std::array<double, 3> S2 = poly::multiply(S(), S());
+    const poly::Quartic DD = poly::multiply(D, D);
+    const poly::Quartic NS = poly::multiply(N_coefficients(), std::array<double, 3>{S()[0], S()[1], 0.0});
+    const poly::Quartic US2 = poly::multiply(U(), S2);
     poly::Quartic E{};
     for (int i = 0; i < 5; ++i) E[i] = DD[i] + q.q13 * NS[i] - k * US2[i];
     return E;

@@ -9,6 +9,7 @@
 #define PNPKIT_QUARTIC_HPP
 
 #include <array>
+#include <cstddef>
 
 namespace pnpkit::poly {
 
@@ -27,6 +28,15 @@ int quadratic_roots(double a, double b, double c, std::array<double, 2>& roots);
 std::array<double, 3> deflate_double_root(const Quartic& c, double r);
 
 double evaluate(const Quartic& c, double y);
+
+// The product of two polynomials in ascending coefficients.
+template <size_t P, size_t Q>
+std::array<double, P + Q - 1> multiply(const std::array<double, P>& p, const std::array<double, Q>& q) {
+  std::array<double, P + Q - 1> out{};
+  for (size_t i = 0; i < P; ++i)
+    for (size_t j = 0; j < Q; ++j) out[i + j] += p[i] * q[j];
+  return out;
+}
 
 }  // namespace pnpkit::poly
 
