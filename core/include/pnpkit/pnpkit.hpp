@@ -150,7 +150,7 @@ const char* case_meaning(P3PCase c);
 struct Configuration {
   int n = 0;
   PointConfiguration points = PointConfiguration::general;
-  RayConfiguration rays = RayConfiguration::general;  // for n >= 4: of the triple that routed the solve
+  RayConfiguration rays = RayConfiguration::general;  // coincident: any two; coplanar: those of M1 M2 M3
   // Preconditions of the paper that fail here, in words a user understands.
   std::vector<std::string> notes;
   // Near-degenerate input (almost collinear, almost coplanar, near the danger cylinder): the
