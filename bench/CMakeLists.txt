@@ -1,26 +1,26 @@
 # Benchmarks: reports, not tests. Nothing here is registered with ctest.
 # Built only with -DPNPKIT_BUILD_BENCH=ON.
 
+# One bench executable: the static library, the test generators, the project's flags, and the
+# compiler and build type for the report.
+function(pnpkit_bench name source)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE pnpkit_static)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_options(${name} PRIVATE ${PNPKIT_WARNINGS} -ffp-contract=off)
+  target_compile_definitions(${name} PRIVATE
+    PNPKIT_BENCH_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+    PNPKIT_BENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+endfunction()
+
 # P3P accuracy over random Lambda Twist problems (tests/generators.hpp), via pnpkit::solve().
-add_executable(pnpkit_bench_p3p_accuracy p3p_accuracy.cpp)
-target_link_libraries(pnpkit_bench_p3p_accuracy PRIVATE pnpkit_static)
-target_include_directories(pnpkit_bench_p3p_accuracy PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_compile_options(pnpkit_bench_p3p_accuracy PRIVATE ${PNPKIT_WARNINGS} -ffp-contract=off)
-target_compile_definitions(pnpkit_bench_p3p_accuracy PRIVATE
-  PNPKIT_BENCH_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
-  PNPKIT_BENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+pnpkit_bench(pnpkit_bench_p3p_accuracy p3p_accuracy.cpp)
 
 # PnP accuracy under 1 px pixel noise, n in {4, 6, 10, 50, 200}: pnpkit::solve()'s best
 # least-squares pose, compared on the same problems with OpenCV's SQPnP, EPnP and ITERATIVE when
 # OpenCV is found (libopencv-dev; for this comparison only). Without OpenCV it reports pnpkit alone.
 find_package(OpenCV QUIET COMPONENTS core calib3d)
-add_executable(pnpkit_bench_pnp_noisy pnp_noisy_accuracy.cpp)
-target_link_libraries(pnpkit_bench_pnp_noisy PRIVATE pnpkit_static)
-target_include_directories(pnpkit_bench_pnp_noisy PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_compile_options(pnpkit_bench_pnp_noisy PRIVATE ${PNPKIT_WARNINGS} -ffp-contract=off)
-target_compile_definitions(pnpkit_bench_pnp_noisy PRIVATE
-  PNPKIT_BENCH_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
-  PNPKIT_BENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+pnpkit_bench(pnpkit_bench_pnp_noisy pnp_noisy_accuracy.cpp)
 if(OpenCV_FOUND)
   target_include_directories(pnpkit_bench_pnp_noisy SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_link_libraries(pnpkit_bench_pnp_noisy PRIVATE opencv_core opencv_calib3d)
@@ -34,7 +34,4 @@ endif()
 # pair with M4 on the line O O', plus 3 more P3P candidates that fit M4. Nelder-Mead with seeded
 # restarts, then Levenberg-Marquardt. Usage: pnpkit_p4p_five_search [restarts] [seed] [out.jsonl];
 # examples/p4p_five.jsonl came from `pnpkit_p4p_five_search 400 2024 examples/p4p_five.jsonl`.
-add_executable(pnpkit_p4p_five_search p4p_five_search.cpp)
-target_link_libraries(pnpkit_p4p_five_search PRIVATE pnpkit_static)
-target_include_directories(pnpkit_p4p_five_search PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_compile_options(pnpkit_p4p_five_search PRIVATE ${PNPKIT_WARNINGS} -ffp-contract=off)
+pnpkit_bench(pnpkit_p4p_five_search p4p_five_search.cpp)

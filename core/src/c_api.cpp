@@ -473,18 +473,24 @@ void write_distance_solutions(const std::vector<pnpkit::DistanceSolution>& sols,
   }
 }
 
+// The fields every pose entry carries; the rest of the entry is zeroed.
+template <class S>
+pnp_solution_t& start_pose_entry(const S& s, pnp_solution_t& c) {
+  std::memset(&c, 0, sizeof c);
+  from_mat3(s.R, c.R);
+  from_vec3(s.t, c.t);
+  from_vec3(s.center, c.center);
+  c.residual = s.residual;
+  return c;
+}
+
 // Def 2 and Def 3.
 void write_pose_solutions(const std::vector<pnpkit::PoseSolution>& sols, std::size_t n, pnp_solution_buffer_t& b) {
   for (std::size_t k = 0; k < sols.size(); ++k) {
     const pnpkit::PoseSolution& s = sols[k];
-    pnp_solution_t& c = b.solutions[k];
-    std::memset(&c, 0, sizeof c);
-    from_mat3(s.R, c.R);
-    from_vec3(s.t, c.t);
-    from_vec3(s.center, c.center);
+    pnp_solution_t& c = start_pose_entry(s, b.solutions[k]);
     c.y2 = s.y2;
     c.y3 = s.y3;
-    c.residual = s.residual;
     c.det = s.det;
     c.mirror_of = s.mirror_of;
     c.p3p_case = from_case(s.p3p_case);
@@ -527,12 +533,7 @@ void write_least_squares(const std::vector<pnpkit::LeastSquaresSolution>& sols,
                          const std::vector<std::vector<double>>& distances, std::size_t n, pnp_solution_buffer_t& b) {
   for (std::size_t k = 0; k < sols.size(); ++k) {
     const pnpkit::LeastSquaresSolution& s = sols[k];
-    pnp_solution_t& c = b.solutions[k];
-    std::memset(&c, 0, sizeof c);
-    from_mat3(s.R, c.R);
-    from_vec3(s.t, c.t);
-    from_vec3(s.center, c.center);
-    c.residual = s.residual;
+    pnp_solution_t& c = start_pose_entry(s, b.solutions[k]);
     c.det = 1;
     c.mirror_of = -1;
     c.p3p_case = static_cast<pnp_case_t>(0);
