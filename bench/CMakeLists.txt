@@ -35,3 +35,6 @@ endif()
 # restarts, then Levenberg-Marquardt. Usage: pnpkit_p4p_five_search [restarts] [seed] [out.jsonl];
 # examples/p4p_five.jsonl came from `pnpkit_p4p_five_search 400 2024 examples/p4p_five.jsonl`.
 pnpkit_bench(pnpkit_p4p_five_search p4p_five_search.cpp)
+
+# The solution-count atlas over 64^2 to 512^2 cells (the native side of the web page's timing).
+pnpkit_bench(pnpkit_bench_atlas solution_count_atlas.cpp)

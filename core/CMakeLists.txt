@@ -14,6 +14,7 @@ set(PNPKIT_SOURCES
   src/mirror_pair.cpp
   src/conversions.cpp
   src/assemble.cpp
+  src/solution_count_atlas.cpp
   src/solve.cpp
   src/solve_pnp.cpp
   src/theorem3.cpp

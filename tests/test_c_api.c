@@ -1497,6 +1497,38 @@ static void check_mirror_pair(const fixture* f) {
   CHECK_STATUS(pnp_construct_mirror_pair(&p, 0, lambdas, 2, M, img, 6, &n_out), PNP_ERR_INVALID_COUNT);
 }
 
+/* ---- The solution-count atlas ---- */
+static void check_atlas(void) {
+  /* The equilateral triangle of circumradius 1; a column of centres on its axis, h = 0.5 .. 3. */
+  const double T[9] = {1, 0, 0, -0.5, 0.8660254037844386, 0, -0.5, -0.8660254037844386, 0};
+  const double origin[3] = {0, 0, 0.5}, step_u[3] = {1, 0, 0}, step_v[3] = {0, 0, 0.5};
+  const double on_plane[3] = {0.2, 0.1, 0};
+  unsigned char counts[7];
+  int i;
+
+  g_section = "atlas";
+  memset(counts, 0xAB, sizeof counts);
+  CHECK_STATUS(pnp_solution_count_atlas(T, origin, step_u, step_v, 1, 6, 1e-9, counts, 6), PNP_OK);
+  for (i = 0; i < 6; ++i) {
+    const double h = 0.5 * (i + 1);
+    CHECK(counts[i] == (h > sqrt(2.0) ? 4 : 1), "h = %g: %d solutions", h, counts[i]);
+  }
+  CHECK(counts[6] == 0xAB, "%s", "wrote past columns * rows");
+  CHECK_STATUS(pnp_solution_count_atlas(T, on_plane, step_u, step_v, 1, 1, 1e-9, counts, 1), PNP_OK);
+  CHECK(counts[0] == PNP_ATLAS_UNDEFINED, "on the plane: %d, want PNP_ATLAS_UNDEFINED", counts[0]);
+
+  g_section = "atlas, bad input";
+  memset(counts, 0xAB, sizeof counts);
+  CHECK_STATUS(pnp_solution_count_atlas(T, origin, step_u, step_v, 1, 6, 1e-9, counts, 5), PNP_ERR_BUFFER_TOO_SMALL);
+  CHECK(counts[0] == 0xAB, "%s", "wrote into a buffer that is too small");
+  CHECK_STATUS(pnp_solution_count_atlas(NULL, origin, step_u, step_v, 1, 1, 1e-9, counts, 1), PNP_ERR_NULL_POINTER);
+  CHECK_STATUS(pnp_solution_count_atlas(T, origin, step_u, step_v, 1, 1, 1e-9, NULL, 1), PNP_ERR_NULL_POINTER);
+  CHECK_STATUS(pnp_solution_count_atlas(T, origin, step_u, step_v, 0, 1, 1e-9, counts, 1), PNP_ERR_INVALID_COUNT);
+  CHECK_STATUS(pnp_solution_count_atlas(T, origin, step_u, step_v, PNP_MAX_ATLAS_SIDE + 1, 1, 1e-9, counts, 7),
+               PNP_ERR_INVALID_COUNT);
+  CHECK_STATUS(pnp_solution_count_atlas(T, origin, step_u, step_v, 1, 1, -1, counts, 1), PNP_ERR_INVALID_TOLERANCE);
+}
+
 int main(void) {
   fixture f;
   make_equilateral(&f);
@@ -1516,6 +1548,7 @@ int main(void) {
   check_collinear_family();
   check_depth_ratios();
   check_mirror_pair(&f);
+  check_atlas();
   printf("%d passed, %d failed\n", g_passed, g_failed);
   return g_failed == 0 ? 0 : 1;
 }

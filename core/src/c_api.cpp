@@ -927,4 +927,28 @@ pnp_status_t pnp_construct_mirror_pair(const pnp_problem_t* p3p, int solution, c
   });
 }
 
+pnp_status_t pnp_solution_count_atlas(const double triangle[9], const double origin[3], const double step_u[3],
+                                      const double step_v[3], size_t columns, size_t rows, double tolerance,
+                                      unsigned char* counts, size_t capacity) {
+  return guarded(nullptr, [&] {
+    if (triangle == nullptr || origin == nullptr || step_u == nullptr || step_v == nullptr || counts == nullptr)
+      return PNP_ERR_NULL_POINTER;
+    if (columns == 0 || rows == 0 || columns > PNP_MAX_ATLAS_SIDE || rows > PNP_MAX_ATLAS_SIDE)
+      return PNP_ERR_INVALID_COUNT;
+    if (capacity < columns * rows) return PNP_ERR_BUFFER_TOO_SMALL;
+    pnpkit::AtlasGrid grid;
+    grid.triangle = {to_vec3(triangle), to_vec3(triangle + 3), to_vec3(triangle + 6)};
+    grid.origin = to_vec3(origin);
+    grid.step_u = to_vec3(step_u);
+    grid.step_v = to_vec3(step_v);
+    grid.columns = static_cast<int>(columns);
+    grid.rows = static_cast<int>(rows);
+    grid.tolerance = tolerance;
+    const pnpkit::Outcome<std::vector<std::uint8_t>> o = pnpkit::solution_count_atlas(grid);
+    if (!o.ok()) return to_c(o.error.status);
+    std::copy(o.value.begin(), o.value.end(), counts);
+    return PNP_OK;
+  });
+}
+
 }  // extern "C"

@@ -304,6 +304,22 @@ PNP_API pnp_status_t pnp_construct_mirror_pair(const pnp_problem_t* p3p, int sol
                                                size_t lambda_count, double* object_points, double* image_points,
                                                size_t capacity_points, size_t* n_out);
 
+/* ---- The solution-count atlas (Section 4) ----
+ * How many P3P solutions the triangle M1 M2 M3 has as the optical centre O moves over a grid:
+ * O = origin + i * step_u + j * step_v for column i in [0, columns) and row j in [0, rows).
+ * counts[j * columns + i] gets the number of Def 2 solutions there (0 to 4; it equals the Def 1
+ * count), or PNP_ATLAS_UNDEFINED where O lies on the plane M1M2M3 (within 1e-9 of the triangle's
+ * size). The count changes across the danger cylinder through M1, M2, M3.
+ * triangle: 9 doubles; origin, step_u, step_v: 3 doubles each; tolerance as pnp_options_t's.
+ * columns and rows: 1 to PNP_MAX_ATLAS_SIDE each. counts: capacity bytes; when capacity is less
+ * than columns * rows the call returns PNP_ERR_BUFFER_TOO_SMALL and writes nothing. Collinear
+ * triangles give PNP_ERR_DEGENERATE_CONFIGURATION. */
+#define PNP_ATLAS_UNDEFINED 255
+#define PNP_MAX_ATLAS_SIDE 4096
+PNP_API pnp_status_t pnp_solution_count_atlas(const double triangle[9], const double origin[3], const double step_u[3],
+                                              const double step_v[3], size_t columns, size_t rows, double tolerance,
+                                              unsigned char* counts, size_t capacity);
+
 #ifdef __cplusplus
 }
 #endif

@@ -18,6 +18,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <utility>
@@ -315,6 +316,28 @@ Outcome<Theorem3Construction> construct_theorem3(const std::array<Vec3, 3>& tria
 // problem keeps its image kind; the new images are those the true camera (solution `solution`)
 // sees. Both O and O' then fit every point.
 Outcome<Problem> construct_mirror_pair(const Problem& p3p, int solution, const std::vector<double>& lambdas);
+
+// ---------------------------------------------------------------------------------------------
+// The solution-count atlas (Section 4's picture): the number of P3P solutions of a triangle as
+// the optical centre O moves over a grid, O = origin + i step_u + j step_v for column
+// i in [0, columns) and row j in [0, rows). The count is that of Def 1, which equals Def 2's for
+// three non-collinear points (0 to 4); kAtlasUndefined where O is on the plane M1M2M3 (within
+// 1e-9 of the triangle's size), where the rays are coplanar and Def 3 twins coincide.
+inline constexpr std::uint8_t kAtlasUndefined = 255;
+inline constexpr int kMaxAtlasSide = 4096;  // most columns, and most rows
+
+struct AtlasGrid {
+  std::array<Vec3, 3> triangle;
+  Vec3 origin = Vec3::Zero();
+  Vec3 step_u = Vec3::UnitX();
+  Vec3 step_v = Vec3::UnitY();
+  int columns = 0, rows = 0;
+  double tolerance = 1e-9;  // as Options::tolerance
+};
+
+// Counts, row-major (row j at j * columns). Fails for non-finite input, a tolerance that is not
+// positive, sides outside 1..kMaxAtlasSide, and collinear triangles.
+Outcome<std::vector<std::uint8_t>> solution_count_atlas(const AtlasGrid& grid);
 
 }  // namespace pnpkit
 
