@@ -27,11 +27,16 @@ Eigen::Matrix3d jacobian(const TripleData& q, const Eigen::Vector3d& X) {
   return J;
 }
 
-// The Newton step J^-1 f at X; false where J is singular (on the danger cylinder).
+// The Newton step J^-1 f at X; false where J is singular (on the danger cylinder). The inverse is
+// Eigen's closed form (cofactors), several times cheaper than a pivoted LU for 3x3: its error is
+// of the same order, kappa eps, and Newton's iteration corrects an inexact step, since the
+// accuracy it reaches is set by how well the equations are evaluated, not by the solve.
 bool newton_step(const TripleData& q, const Eigen::Vector3d& X, Eigen::Vector3d& step) {
-  const Eigen::PartialPivLU<Eigen::Matrix3d> lu(jacobian(q, X));
-  if (!(std::abs(lu.determinant()) > 0)) return false;
-  step = lu.solve(equations(q, X));
+  Eigen::Matrix3d inverse;
+  bool invertible = false;
+  jacobian(q, X).computeInverseWithCheck(inverse, invertible, 0.0);
+  if (!invertible) return false;
+  step = inverse * equations(q, X);
   return step.allFinite();
 }
 
@@ -77,10 +82,10 @@ Polished polish_distances(const TripleData& q, Eigen::Vector3d X, int max_iterat
   // near a double solution (the danger cylinder, or collinear points), where J is near singular.
   const double d_max = std::max({q.d12, q.d13, q.d23});
   const double floor = 8 * kEps * d_max * d_max;
-  const Eigen::PartialPivLU<Eigen::Matrix3d> lu(jacobian(q, best.X));
-  const double rounding_error = std::abs(lu.determinant()) > 0
-                                    ? lu.inverse().cwiseAbs().rowwise().sum().maxCoeff() * floor
-                                    : std::sqrt(floor);
+  Eigen::Matrix3d inverse;
+  bool invertible = false;
+  jacobian(q, best.X).computeInverseWithCheck(inverse, invertible, 0.0);
+  const double rounding_error = invertible ? inverse.cwiseAbs().rowwise().sum().maxCoeff() * floor : std::sqrt(floor);
   if (!(best.error_estimate < kUnknown)) best.error_estimate = 0;
   best.error_estimate = std::max(best.error_estimate, std::isfinite(rounding_error) ? rounding_error : std::sqrt(floor));
   return best;

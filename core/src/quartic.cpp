@@ -78,17 +78,12 @@ int quadratic_roots(double a, double b, double c, std::array<double, 2>& roots) 
   return 2;
 }
 
-int root_candidates(const Quartic& c, std::array<double, 4>& roots) {
-  double scale = 0;
-  for (double v : c) scale = std::max(scale, std::abs(v));
-  if (scale == 0 || !std::isfinite(scale)) return 0;
-  int degree = 4;
-  while (degree > 0 && std::abs(c[degree]) <= kEps * scale) --degree;
-  if (degree == 0) return 0;
+namespace {
 
-  // Companion matrix of the monic polynomial, in fixed-size storage, balanced before the
-  // eigenvalues are taken.
-  using Companion = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4>;
+// The real parts of the eigenvalues of the balanced companion matrix of c (degree <= 4), one
+// per conjugate pair, each polished by Newton on c itself.
+template <class Companion>
+int companion_roots(const Quartic& c, int degree, std::array<double, 4>& roots) {
   Companion m = Companion::Zero(degree, degree);
   for (int i = 1; i < degree; ++i) m(i, i - 1) = 1.0;
   for (int i = 0; i < degree; ++i) m(i, degree - 1) = -c[i] / c[degree];
@@ -113,6 +108,22 @@ int root_candidates(const Quartic& c, std::array<double, 4>& roots) {
     roots[count++] = y;
   }
   return count;
+}
+
+}  // namespace
+
+int root_candidates(const Quartic& c, std::array<double, 4>& roots) {
+  double scale = 0;
+  for (double v : c) scale = std::max(scale, std::abs(v));
+  if (scale == 0 || !std::isfinite(scale)) return 0;
+  int degree = 4;
+  while (degree > 0 && std::abs(c[degree]) <= kEps * scale) --degree;
+  if (degree == 0) return 0;
+
+  // The common case, a true quartic, gets a fixed 4x4 matrix, whose eigenvalue code Eigen unrolls;
+  // a vanishing leading coefficient gets fixed-capacity storage of the lower degree.
+  if (degree == 4) return companion_roots<Eigen::Matrix4d>(c, degree, roots);
+  return companion_roots<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4>>(c, degree, roots);
 }
 
 std::array<double, 3> deflate_double_root(const Quartic& c, double r) {
