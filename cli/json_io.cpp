@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <exception>
+#include <limits>
 #include <set>
 #include <utility>
 #include <vector>
@@ -118,6 +120,61 @@ Fail read_tolerance(const Json& v, double& tolerance) {
   tolerance = v.get<double>();
   if (!(tolerance > 0) || !std::isfinite(tolerance)) {
     return Error{Status::invalid_tolerance, "tolerance must be a positive finite number, got " + v.dump()};
+  }
+  return std::nullopt;
+}
+
+// An integer that fits an int.
+Fail read_int(const Json& v, const std::string& where, int& out) {
+  if (!v.is_number_integer()) return invalid(where + " is not an integer");
+  const bool fits = v.is_number_unsigned() ? v.get<std::uint64_t>() <= std::numeric_limits<int>::max()
+                                           : v.get<std::int64_t>() >= std::numeric_limits<int>::min() &&
+                                                 v.get<std::int64_t>() <= std::numeric_limits<int>::max();
+  if (!fits) return invalid(where + " is " + v.dump() + ", out of range");
+  out = v.get<int>();
+  return std::nullopt;
+}
+
+// "ransac": {"threshold_px" with intrinsics, or "threshold" without, and optional "confidence",
+// "max_iterations", "seed"}. Value checks are ransac()'s.
+Fail read_ransac(const Json& v, bool has_intrinsics, RansacOptions& o) {
+  if (!v.is_object()) return invalid("ransac is not an object");
+  static const std::set<std::string> known = {"threshold_px", "threshold", "confidence", "max_iterations", "seed"};
+  for (auto it = v.begin(); it != v.end(); ++it) {
+    if (known.count(it.key()) == 0) return invalid("unknown field " + quoted("ransac." + it.key()));
+  }
+  const bool px = v.contains("threshold_px"), plain = v.contains("threshold");
+  if (px && plain) {
+    return invalid("ransac.threshold_px and ransac.threshold are both given: give threshold_px (pixels) with "
+                   "intrinsics, threshold (normalized image units, radians for bearings) without");
+  }
+  if (has_intrinsics && plain) {
+    return invalid("ransac.threshold is given with intrinsics: give ransac.threshold_px, in pixels");
+  }
+  if (!has_intrinsics && px) {
+    return invalid("ransac.threshold_px is given without intrinsics: give ransac.threshold, in normalized image "
+                   "units (radians for bearings)");
+  }
+  const char* field = has_intrinsics ? "threshold_px" : "threshold";
+  const std::string where = std::string("ransac.") + field;
+  if (!v.contains(field)) {
+    return invalid(where + (has_intrinsics ? " is missing: the inlier threshold in pixels"
+                                           : " is missing: the inlier threshold in normalized image units (radians "
+                                             "for bearings)"));
+  }
+  if (Fail f = read_number(v.at(field), where, o.threshold)) return f;
+  if (v.contains("confidence")) {
+    if (Fail f = read_number(v.at("confidence"), "ransac.confidence", o.confidence)) return f;
+  }
+  if (v.contains("max_iterations")) {
+    if (Fail f = read_int(v.at("max_iterations"), "ransac.max_iterations", o.max_iterations)) return f;
+  }
+  if (v.contains("seed")) {
+    const Json& seed = v.at("seed");
+    if (!seed.is_number_integer() || (!seed.is_number_unsigned() && seed.get<std::int64_t>() < 0)) {
+      return invalid("ransac.seed is not a non-negative integer");
+    }
+    o.seed = seed.get<std::uint64_t>();
   }
   return std::nullopt;
 }
@@ -343,11 +400,8 @@ Outcome<ParsedProblem> problem_from_json(const Json& j) {
   // "construction" is informational (written by `pnpkit construct`) and ignored here.
   static const std::set<std::string> known = {"id",        "object_points", "image_points", "intrinsics",
                                               "bearings",  "distances",     "ray_angles",   "definitions",
-                                              "tolerance", "construction"};
+                                              "tolerance", "ransac",        "construction"};
   for (auto it = j.begin(); it != j.end(); ++it) {
-    if (it.key() == "ransac") {
-      return O::failure(Status::invalid_input, "ransac is not supported by this version of pnpkit");
-    }
     if (known.count(it.key()) == 0) return O::failure(Status::invalid_input, "unknown field " + quoted(it.key()));
   }
 
@@ -357,6 +411,10 @@ Outcome<ParsedProblem> problem_from_json(const Json& j) {
   }
   if (j.contains("tolerance")) {
     if (Fail f = read_tolerance(j.at("tolerance"), p.options.tolerance)) return fail(*f);
+  }
+  if (j.contains("ransac")) {
+    p.ransac.emplace();
+    if (Fail f = read_ransac(j.at("ransac"), j.contains("intrinsics"), *p.ransac)) return fail(*f);
   }
 
   // Exactly one image side.
@@ -468,6 +526,20 @@ OrderedJson result_to_json(const std::optional<std::string>& id, const Result& r
   return out;
 }
 
+OrderedJson ransac_to_json(const RansacResult& r) {
+  OrderedJson o = OrderedJson::object();
+  OrderedJson inliers = OrderedJson::array();
+  for (int i : r.inliers) inliers.push_back(i);
+  o["inliers"] = std::move(inliers);
+  o["iterations"] = r.iterations;
+  o["R"] = rows(r.pose.R);
+  o["t"] = vec(r.pose.t);
+  o["center"] = vec(r.center);
+  if (r.rms_px) o["rms_px"] = *r.rms_px;
+  o["residual"] = r.residual;
+  return o;
+}
+
 OrderedJson error_to_json(const std::optional<std::string>& id, const Error& error) {
   OrderedJson out = OrderedJson::object();
   out["id"] = id_json(id);
@@ -539,8 +611,17 @@ OrderedJson solve_json(const Json& problem, bool* ok) {
       report(false);
       return error_to_json(p.id, result.error);
     }
+    OrderedJson out = result_to_json(p.id, result.value, &normalized.value);
+    if (p.ransac) {
+      const Outcome<RansacResult> robust = ransac(normalized.value, *p.ransac, p.options);
+      if (!robust.ok()) {
+        report(false);
+        return error_to_json(p.id, robust.error);
+      }
+      out["ransac"] = ransac_to_json(robust.value);
+    }
     report(true);
-    return result_to_json(p.id, result.value, &normalized.value);
+    return out;
   } catch (const std::exception& e) {
     report(false);
     return error_to_json(id, Error{Status::internal_error, std::string("unexpected exception: ") + e.what()});

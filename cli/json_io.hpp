@@ -2,8 +2,8 @@
 //
 // A thin layer over the C++ API in pnpkit.hpp. It checks the shape and type of every field and
 // maps it onto the C++ structs; value checks (NaN and infinity, focal lengths, coincident points
-// or rays, n) are left to pnpkit::normalize() and pnpkit::solve(), whose Error is only mapped to
-// the JSON error object. No function here throws.
+// or rays, n, the ransac options) are left to pnpkit::normalize(), pnpkit::solve() and
+// pnpkit::ransac(), whose Error is only mapped to the JSON error object. No function here throws.
 //
 // Results are built as nlohmann::ordered_json, so the fields come out in the documented order
 // ("id" first). It converts to nlohmann::json where a sorted object is wanted.
@@ -30,6 +30,7 @@ struct ParsedProblem {
   Problem problem;                  // when !is_distance_problem
   DistanceProblem distance_problem; // when is_distance_problem
   Options options;
+  std::optional<RansacOptions> ransac;  // the problem's "ransac" object, when it has one
 };
 
 // The problem's "id" when it is a string; std::nullopt otherwise (absent, or not a string).
@@ -38,7 +39,9 @@ std::optional<std::string> read_id(const Json& problem);
 
 // Maps one problem object. Errors: invalid_input for a wrong shape, type, a missing, unknown or
 // conflicting field (the message names the place, e.g. "object_points[2][1] is not a number");
-// invalid_tolerance for a tolerance that is not a positive finite number.
+// invalid_tolerance for a tolerance that is not a positive finite number. In "ransac",
+// "threshold_px" is the threshold with intrinsics and "threshold" the one without; the other
+// fields default to those of RansacOptions.
 Outcome<ParsedProblem> problem_from_json(const Json& problem);
 
 // The result object of json-format.md: id, configuration (with ill_conditioned, condition_number
@@ -50,6 +53,10 @@ Outcome<ParsedProblem> problem_from_json(const Json& problem);
 OrderedJson result_to_json(const std::optional<std::string>& id, const Result& result,
                            const Normalized* normalized = nullptr);
 
+// The "ransac" object of a result: inliers, iterations, R (rows), t, center, rms_px (with
+// intrinsics), residual, in that order.
+OrderedJson ransac_to_json(const RansacResult& ransac);
+
 // {"id": id or null, "error": {"code": status_name(status), "message": message}}.
 OrderedJson error_to_json(const std::optional<std::string>& id, const Error& error);
 
@@ -60,8 +67,9 @@ OrderedJson error_to_json(const std::optional<std::string>& id, const Error& err
 // echo it. On any other failure *id is empty.
 Outcome<Json> parse_text(const std::string& text, int first_line = 1, std::optional<std::string>* id = nullptr);
 
-// The whole pipeline for one problem object: problem_from_json, normalize, solve, result_to_json.
-// Returns the result, or the error object; `ok` (when given) says which.
+// The whole pipeline for one problem object: problem_from_json, normalize, solve, result_to_json,
+// and with a "ransac" object also ransac(), whose ransac_to_json is added last. Returns the result,
+// or the error object; `ok` (when given) says which.
 OrderedJson solve_json(const Json& problem, bool* ok = nullptr);
 
 // The same from text: parse_text first; a parse error becomes an error object with a null id

@@ -11,6 +11,7 @@ set(PNPKIT_SOURCES
   src/collinear_family.cpp
   src/dlt.cpp
   src/refine_pose.cpp
+  src/ransac.cpp
   src/mirror_pair.cpp
   src/conversions.cpp
   src/assemble.cpp

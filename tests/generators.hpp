@@ -5,10 +5,14 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <random>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "pnpkit/pnpkit.hpp"
 
@@ -72,6 +76,55 @@ inline Problem normalized_problem(const P3PSample& s) {
     p.image_points.push_back(s.rays[i].head<2>());
   }
   return p;
+}
+
+// A problem with outliers and its truth. Pixels and normalized: n points seen inside a 640 x 480 image
+// with f = 800 at depths in [4, 8], Gaussian noise sigma_px per image coordinate (as normalized
+// points: the same pixels through K^-1). Bearings: an omnidirectional camera, points in every
+// direction at distances in [2, 10], angular noise sigma_px / 800 rad, bearings of random lengths.
+// round(outlier_fraction * n) points at random indices are outliers: their images are uniform over
+// the image (bearings: over the sphere), unrelated to their object points.
+struct OutlierScene {
+  Problem problem;
+  Pose truth;
+  std::vector<bool> outlier;  // by index
+};
+
+inline Intrinsics outlier_scene_camera() { return {800, 800, 320, 240, 0}; }
+
+inline OutlierScene outlier_scene(Rng& rng, int n, double outlier_fraction, double sigma_px,
+                                  ImageKind kind = ImageKind::pixels) {
+  const Intrinsics K = outlier_scene_camera();
+  const auto to_ray = [&](const Vec2& u) { return Vec3((u.x() - K.cx) / K.fx, (u.y() - K.cy) / K.fy, 1.0); };
+  const auto random_pixel = [&] { return Vec2(rng.uniform(0, 640), rng.uniform(0, 480)); };
+  OutlierScene s;
+  s.truth.R = rng.rotation();
+  s.truth.t = Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+  s.problem.image_kind = kind;
+  if (kind == ImageKind::pixels) s.problem.intrinsics = K;
+  // Exactly round(fraction * n) outliers: the first of a random permutation (Fisher-Yates).
+  std::vector<int> order(n);
+  for (int i = 0; i < n; ++i) order[i] = i;
+  for (int i = n - 1; i > 0; --i) std::swap(order[i], order[std::min(i, static_cast<int>(rng.uniform(0, i + 1)))]);
+  s.outlier.assign(n, false);
+  for (int k = 0; k < static_cast<int>(std::lround(outlier_fraction * n)); ++k) s.outlier[order[k]] = true;
+  for (int i = 0; i < n; ++i) {
+    Vec3 X;  // the camera point
+    if (kind == ImageKind::bearings) {
+      X = rng.uniform(2, 10) * rng.unit_vector();
+      Vec3 b = X.normalized();
+      const Vec3 axis = b.cross(rng.unit_vector()).normalized();
+      b = s.outlier[i] ? rng.unit_vector() : Eigen::AngleAxisd(sigma_px / K.fx * rng.normal(), axis) * b;
+      s.problem.bearings.push_back(rng.uniform(0.1, 10) * b);
+    } else {
+      X = rng.uniform(4, 8) * to_ray(random_pixel());
+      const Vec2 seen(K.fx * X.x() / X.z() + K.cx, K.fy * X.y() / X.z() + K.cy);
+      const Vec2 u = s.outlier[i] ? random_pixel() : Vec2(seen + sigma_px * Vec2(rng.normal(), rng.normal()));
+      s.problem.image_points.push_back(kind == ImageKind::pixels ? u : Vec2(to_ray(u).head<2>()));
+    }
+    s.problem.object_points.push_back(s.truth.R.transpose() * (X - s.truth.t));
+  }
+  return s;
 }
 
 // Rotation error in radians: the angle of R_a^T R_b.

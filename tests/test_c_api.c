@@ -1497,6 +1497,195 @@ static void check_mirror_pair(const fixture* f) {
   CHECK_STATUS(pnp_construct_mirror_pair(&p, 0, lambdas, 2, M, img, 6, &n_out), PNP_ERR_INVALID_COUNT);
 }
 
+/* ---- RANSAC ---- */
+#define RANSAC_N 40
+
+/* A reproducible number in [0, 1): a 64-bit LCG (Knuth's MMIX constants), the top 53 bits. */
+static double lcg_uniform(uint64_t* state) {
+  *state = *state * 6364136223846793005ull + 1442695040888963407ull;
+  return (double)(*state >> 11) * (1.0 / 9007199254740992.0);
+}
+
+/* RANSAC_N points in front of the camera (R, t), noise-free; every fourth one (i % 4 == 3) an outlier
+ * whose image is a random point of the image (a random direction for bearings). */
+typedef struct ransac_scene {
+  double M[3 * RANSAC_N];
+  double R[9], t[3];
+  double image[3 * RANSAC_N]; /* 2n normalized or pixels, or 3n bearings */
+  pnp_intrinsics_t K;
+  pnp_image_kind_t kind;
+} ransac_scene;
+
+static int is_outlier(size_t i) { return i % 4 == 3; }
+
+static void make_ransac_scene(ransac_scene* s, pnp_image_kind_t kind) {
+  double axis[3] = {0.3, -0.5, 0.8};
+  const double na = norm3(axis);
+  uint64_t state = 12345;
+  size_t i;
+  int k;
+  memset(s, 0, sizeof *s);
+  for (k = 0; k < 3; ++k) axis[k] /= na;
+  axis_angle(axis, 0.4, s->R);
+  s->t[0] = 0.2;
+  s->t[1] = -0.1;
+  s->t[2] = 6;
+  s->K.fx = 810;
+  s->K.fy = 790;
+  s->K.cx = 321;
+  s->K.cy = 239;
+  s->K.skew = 0.3;
+  s->kind = kind;
+  for (i = 0; i < RANSAC_N; ++i) {
+    const double u = 0.7 * lcg_uniform(&state) - 0.35, v = 0.7 * lcg_uniform(&state) - 0.35;
+    const double depth = 4 + 4 * lcg_uniform(&state);
+    const double X[3] = {depth * u, depth * v, depth};
+    double d[3], seen[3] = {u, v, 1};
+    sub3(X, s->t, d);
+    mat_t_vec(s->R, d, s->M + 3 * i); /* M = R^T (X - t) */
+    if (is_outlier(i)) {
+      seen[0] = 0.8 * lcg_uniform(&state) - 0.4;
+      seen[1] = 0.8 * lcg_uniform(&state) - 0.4;
+      seen[2] = kind == PNP_IMAGE_BEARINGS ? 2 * lcg_uniform(&state) - 1 : 1;
+    }
+    if (kind == PNP_IMAGE_BEARINGS) {
+      for (k = 0; k < 3; ++k) s->image[3 * i + k] = 2.5 * seen[k];
+    } else if (kind == PNP_IMAGE_PIXELS) {
+      s->image[2 * i] = s->K.fx * seen[0] / seen[2] + s->K.skew * seen[1] / seen[2] + s->K.cx;
+      s->image[2 * i + 1] = s->K.fy * seen[1] / seen[2] + s->K.cy;
+    } else {
+      s->image[2 * i] = seen[0] / seen[2];
+      s->image[2 * i + 1] = seen[1] / seen[2];
+    }
+  }
+}
+
+static pnp_problem_t ransac_problem(const ransac_scene* s) {
+  pnp_problem_t p;
+  memset(&p, 0, sizeof p);
+  p.n = RANSAC_N;
+  p.object_points = s->M;
+  p.image_kind = s->kind;
+  p.image_points = s->image;
+  if (s->kind == PNP_IMAGE_PIXELS) p.intrinsics = s->K;
+  return p;
+}
+
+/* One kind of input: the true pose, exactly the inliers, the fields of a success. */
+static void check_ransac_kind(pnp_image_kind_t kind, double threshold, const char* label) {
+  ransac_scene s;
+  pnp_problem_t p;
+  pnp_ransac_options_t o;
+  pnp_ransac_result_t r, again;
+  unsigned char mask[RANSAC_N + 1];
+  double c[3];
+  size_t i, wrong = 0;
+  pnp_status_t st;
+
+  g_section = label;
+  make_ransac_scene(&s, kind);
+  p = ransac_problem(&s);
+  pnp_ransac_options_default(&o);
+  o.threshold = threshold;
+  memset(mask, 0xEE, sizeof mask);
+  st = pnp_ransac(&p, &o, &r, mask);
+  CHECK_STATUS(st, PNP_OK);
+  if (st != PNP_OK) {
+    fprintf(stderr, "    message: %s\n", r.message);
+    return;
+  }
+  CHECK(r.message[0] == '\0', "message on success: \"%s\"", r.message);
+  CHECK(r.inlier_count == RANSAC_N - RANSAC_N / 4, "inlier_count %zu, want %d", r.inlier_count, RANSAC_N - RANSAC_N / 4);
+  for (i = 0; i < RANSAC_N; ++i) wrong += mask[i] != (is_outlier(i) ? 0 : 1);
+  CHECK(wrong == 0, "%zu mask entries wrong", wrong);
+  CHECK(mask[RANSAC_N] == 0xEE, "mask written past n: %d", mask[RANSAC_N]);
+  CHECK(max_diff(r.R, s.R, 9) < 1e-9 && max_diff(r.t, s.t, 3) < 1e-9, "|dR| %g |dt| %g", max_diff(r.R, s.R, 9),
+        max_diff(r.t, s.t, 3));
+  CHECK(orthonormality_error(r.R) < 1e-12 && near(det3(r.R), 1, 1e-12), "%s", "R is not a rotation");
+  mat_t_vec(r.R, r.t, c);
+  for (i = 0; i < 3; ++i) c[i] = -c[i];
+  CHECK(max_diff(c, r.center, 3) < 1e-12, "center (%g %g %g) is not -R^T t", r.center[0], r.center[1], r.center[2]);
+  CHECK(r.iterations >= 1 && r.iterations < 200, "iterations %zu", r.iterations);
+  CHECK(r.residual >= 0 && r.residual < 1e-9, "residual %g", r.residual);
+  if (kind == PNP_IMAGE_PIXELS)
+    CHECK(isfinite(r.rms_px) && r.rms_px < 1e-6, "rms_px %g with intrinsics", r.rms_px);
+  else
+    CHECK(isnan(r.rms_px), "rms_px %g without intrinsics", r.rms_px);
+
+  /* No mask; another seed: the same inliers, the same pose. */
+  o.seed = 99;
+  st = pnp_ransac(&p, &o, &again, NULL);
+  CHECK_STATUS(st, PNP_OK);
+  CHECK(again.inlier_count == r.inlier_count && max_diff(again.R, r.R, 9) < 1e-9, "seed 99: %zu inliers, |dR| %g",
+        again.inlier_count, max_diff(again.R, r.R, 9));
+}
+
+static void check_ransac(void) {
+  ransac_scene s;
+  pnp_problem_t p;
+  pnp_ransac_options_t o;
+  pnp_ransac_result_t r, d;
+  unsigned char mask[RANSAC_N];
+  size_t k;
+  pnp_status_t st;
+
+  check_ransac_kind(PNP_IMAGE_PIXELS, 2, "ransac, pixels");
+  check_ransac_kind(PNP_IMAGE_NORMALIZED, 2.0 / 800, "ransac, normalized");
+  check_ransac_kind(PNP_IMAGE_BEARINGS, 2e-3, "ransac, bearings");
+
+  g_section = "ransac, defaults";
+  pnp_ransac_options_default(&o);
+  CHECK(o.threshold == 2 && o.confidence == 0.999 && o.max_iterations == 10000 && o.seed == 0,
+        "defaults %g %g %zu %llu", o.threshold, o.confidence, o.max_iterations, o.seed);
+  pnp_ransac_options_default(NULL); /* no effect, no crash */
+  make_ransac_scene(&s, PNP_IMAGE_PIXELS);
+  p = ransac_problem(&s);
+  CHECK_STATUS(pnp_ransac(&p, NULL, &r, NULL), PNP_OK);
+  CHECK_STATUS(pnp_ransac(&p, &o, &d, NULL), PNP_OK);
+  CHECK(memcmp(r.R, d.R, sizeof r.R) == 0 && r.iterations == d.iterations && r.inlier_count == d.inlier_count,
+        "%s", "NULL options differ from pnp_ransac_options_default");
+
+  g_section = "ransac, bad options";
+  {
+    const struct {
+      const char* field;
+      double threshold, confidence;
+      size_t max_iterations;
+    } bad[] = {{"threshold", 0, 0.999, 10000},      {"threshold", -1, 0.999, 10000}, {"threshold", NAN, 0.999, 10000},
+               {"threshold", INFINITY, 0.999, 10000}, {"confidence", 2, 0, 10000},     {"confidence", 2, 1, 10000},
+               {"max_iterations", 2, 0.999, 0},     {"max_iterations", 2, 0.999, (size_t)-1}};
+    for (k = 0; k < sizeof bad / sizeof bad[0]; ++k) {
+      pnp_ransac_options_default(&o);
+      o.threshold = bad[k].threshold;
+      o.confidence = bad[k].confidence;
+      o.max_iterations = bad[k].max_iterations;
+      memset(mask, 0xEE, sizeof mask);
+      st = pnp_ransac(&p, &o, &r, mask);
+      CHECK_STATUS(st, PNP_ERR_INVALID_INPUT);
+      CHECK(strstr(r.message, bad[k].field) != NULL, "bad option %zu: message \"%s\" does not name %s", k, r.message,
+            bad[k].field);
+      CHECK(r.inlier_count == 0 && r.iterations == 0 && isnan(r.rms_px) && r.R[0] == 0,
+            "bad option %zu: the result is not reset", k);
+      CHECK(mask[0] == 0xEE && mask[RANSAC_N - 1] == 0xEE, "bad option %zu: the mask was written", k);
+    }
+  }
+
+  g_section = "ransac, bad problems";
+  p.n = 3;
+  CHECK_STATUS(pnp_ransac(&p, NULL, &r, NULL), PNP_ERR_INVALID_COUNT);
+  CHECK(strstr(r.message, "at least 4") != NULL, "n = 3: message \"%s\"", r.message);
+  p.n = RANSAC_N;
+  CHECK_STATUS(pnp_ransac(NULL, NULL, &r, NULL), PNP_ERR_NULL_POINTER);
+  CHECK(r.message[0] != '\0', "%s", "empty message for a NULL problem");
+  CHECK_STATUS(pnp_ransac(&p, NULL, NULL, NULL), PNP_ERR_NULL_POINTER);
+  p.image_kind = PNP_IMAGE_NONE;
+  p.distances = s.M; /* any n*n doubles: a distance problem has no poses to sample */
+  p.ray_angles = s.M;
+  p.n = 4;
+  CHECK_STATUS(pnp_ransac(&p, NULL, &r, NULL), PNP_ERR_INVALID_INPUT);
+  CHECK(strstr(r.message, "PNP_IMAGE_NONE") != NULL, "PNP_IMAGE_NONE: message \"%s\"", r.message);
+}
+
 int main(void) {
   fixture f;
   make_equilateral(&f);
@@ -1516,6 +1705,7 @@ int main(void) {
   check_collinear_family();
   check_depth_ratios();
   check_mirror_pair(&f);
+  check_ransac();
   printf("%d passed, %d failed\n", g_passed, g_failed);
   return g_failed == 0 ? 0 : 1;
 }

@@ -81,6 +81,13 @@ struct Run {
     }
     return v;
   }
+  // The one result line of a run.
+  Json only_result() const {
+    const std::vector<Json> v = results();
+    REQUIRE(v.size() == 1);
+    INFO(v[0].dump());
+    return v[0];
+  }
 };
 
 // Runs a shell command line, capturing stdout, stderr and the exit status.
@@ -271,9 +278,7 @@ TEST_CASE("cli: construct piped into solve gives four rotation solutions", "[cli
   const std::string triangle = " --triangle 1 0 0 -0.5 0.8660254037844386 0 -0.5 -0.8660254037844386 0";
   const Run c = run(cli() + " construct" + triangle + " --height 2");
   REQUIRE_STATUS(c, 0);
-  const std::vector<Json> lines = c.results();
-  REQUIRE(lines.size() == 1);
-  const Json& p = lines[0];
+  const Json p = c.only_result();
   INFO(p.dump());
   REQUIRE(p.at("id") == "theorem3");
   REQUIRE(p.at("object_points").size() == 3);
@@ -334,4 +339,28 @@ TEST_CASE("cli: --version and --help", "[cli]") {
   REQUIRE_THAT(run(cli() + " --help").out, Catch::Contains("construct"));
   REQUIRE_THAT(run(cli() + " construct --help").out, Catch::Contains("--height"));
   REQUIRE_THAT(run(cli() + " solve --help").out, Catch::Contains("bearings"));
+  REQUIRE_THAT(run(cli() + " solve --help").out, Catch::Contains("\"ransac\": {\"inliers\""));
+}
+
+TEST_CASE("cli: examples/ransac.jsonl gives the ordinary sets and a ransac object", "[cli]") {
+  // 100 points, 30 of them outliers, 1 px noise (see tests/test_ransac.cpp for how it was made).
+  const Run r = run(cli() + " solve " + example("ransac.jsonl"));
+  REQUIRE_STATUS(r, 0);
+  const Json j = r.only_result();
+  INFO(j.dump());
+  REQUIRE(j.at("id") == "ransac-100");
+  REQUIRE(j.at("configuration").at("n") == 100);
+  REQUIRE_FALSE(j.at("least_squares").at("solutions").empty());
+  const Json& ransac = j.at("ransac");
+  const std::size_t inliers = ransac.at("inliers").size();
+  REQUIRE(inliers >= 66);
+  REQUIRE(inliers <= 70);
+  REQUIRE(ransac.at("iterations").get<int>() >= 1);
+  REQUIRE(ransac.at("iterations").get<int>() < 1000);
+  REQUIRE(ransac.at("R").size() == 3);
+  REQUIRE(ransac.at("t").size() == 3);
+  REQUIRE(ransac.at("center").size() == 3);
+  REQUIRE(ransac.at("rms_px").get<double>() > 0.9);
+  REQUIRE(ransac.at("rms_px").get<double>() < 1.6);
+  REQUIRE(ransac.at("residual").get<double>() < 0.01);
 }

@@ -366,6 +366,38 @@ TEST_CASE("json: shape and type errors name the place", "[json]") {
        {"angle a string", Status::invalid_input, "ray_angles[1][2] is not a number"}},
       {"{" + dm + ", " + am + R"(, "definitions": ["distance", "rotation"]})",
        {"rotation of a distance problem", Status::invalid_input, "needs object_points"}},
+      {"{" + op + ", " + ip + R"(, "ransac": 3})", {"ransac a number", Status::invalid_input, "ransac is not an object"}},
+      {"{" + op + ", " + ip + R"(, "ransac": {"threshold": 0.01, "treshold": 1}})",
+       {"unknown ransac field", Status::invalid_input, R"(unknown field "ransac.treshold")"}},
+      {"{" + op + ", " + ip + R"(, "ransac": {"threshold": 0.01, "threshold_px": 2}})",
+       {"both thresholds", Status::invalid_input, "ransac.threshold_px and ransac.threshold are both given"}},
+      {"{" + op + ", " + ip + ", " + k + R"(, "ransac": {"threshold": 0.01, "threshold_px": 2}})",
+       {"both thresholds, intrinsics", Status::invalid_input, "ransac.threshold_px and ransac.threshold are both given"}},
+      {"{" + op + ", " + ip + R"(, "ransac": {"threshold_px": 2}})",
+       {"threshold_px without intrinsics", Status::invalid_input, "ransac.threshold_px is given without intrinsics"}},
+      {"{" + op + R"(, "bearings": [[0, 0, 1], [0, 1, 1], [1, 0, 1]], "ransac": {"threshold_px": 2}})",
+       {"threshold_px with bearings", Status::invalid_input, "ransac.threshold_px is given without intrinsics"}},
+      {"{" + op + ", " + ip + ", " + k + R"(, "ransac": {"threshold": 0.01}})",
+       {"threshold with intrinsics", Status::invalid_input, "ransac.threshold is given with intrinsics"}},
+      {"{" + op + ", " + ip + R"(, "ransac": {}})", {"no threshold", Status::invalid_input, "ransac.threshold is missing"}},
+      {"{" + op + ", " + ip + ", " + k + R"(, "ransac": {"seed": 1}})",
+       {"no threshold_px", Status::invalid_input, "ransac.threshold_px is missing"}},
+      {"{" + op + ", " + ip + R"(, "ransac": {"threshold": "0.01"}})",
+       {"threshold a string", Status::invalid_input, "ransac.threshold is not a number"}},
+      {"{" + op + ", " + ip + ", " + k + R"(, "ransac": {"threshold_px": null}})",
+       {"threshold_px null", Status::invalid_input, "ransac.threshold_px is not a number"}},
+      {"{" + op + ", " + ip + R"(, "ransac": {"threshold": 0.01, "confidence": "high"}})",
+       {"confidence a string", Status::invalid_input, "ransac.confidence is not a number"}},
+      {"{" + op + ", " + ip + R"(, "ransac": {"threshold": 0.01, "max_iterations": 2.5}})",
+       {"max_iterations a fraction", Status::invalid_input, "ransac.max_iterations is not an integer"}},
+      {"{" + op + ", " + ip + R"(, "ransac": {"threshold": 0.01, "max_iterations": 10000000000}})",
+       {"max_iterations too large", Status::invalid_input, "ransac.max_iterations is 10000000000, out of range"}},
+      {"{" + op + ", " + ip + R"(, "ransac": {"threshold": 0.01, "seed": -1}})",
+       {"seed negative", Status::invalid_input, "ransac.seed is not a non-negative integer"}},
+      {"{" + op + ", " + ip + R"(, "ransac": {"threshold": 0.01, "seed": 1.5}})",
+       {"seed a fraction", Status::invalid_input, "ransac.seed is not a non-negative integer"}},
+      {"{" + op + ", " + ip + R"(, "ransac": {"threshold": 0.01, "seed": "1"}})",
+       {"seed a string", Status::invalid_input, "ransac.seed is not a non-negative integer"}},
   };
   for (const auto& [text, c] : cases) {
     INFO(c.what << ": " << text);
@@ -631,6 +663,31 @@ void require_least_squares(const Json& j, const pnpkit::Result& r, bool with_rms
   }
 }
 
+// A Problem as a problem object: object_points and its image side (intrinsics with pixels).
+Json problem_json(const pnpkit::Problem& p) {
+  Json j = Json::object();
+  j["object_points"] = Json::array();
+  for (const pnpkit::Vec3& m : p.object_points) j["object_points"].push_back({m.x(), m.y(), m.z()});
+  if (p.image_kind == pnpkit::ImageKind::bearings) {
+    j["bearings"] = Json::array();
+    for (const pnpkit::Vec3& b : p.bearings) j["bearings"].push_back({b.x(), b.y(), b.z()});
+    return j;
+  }
+  j["image_points"] = Json::array();
+  for (const pnpkit::Vec2& u : p.image_points) j["image_points"].push_back({u.x(), u.y()});
+  if (p.image_kind == pnpkit::ImageKind::pixels) {
+    const pnpkit::Intrinsics& K = p.intrinsics;
+    j["intrinsics"] = {{"fx", K.fx}, {"fy", K.fy}, {"cx", K.cx}, {"cy", K.cy}, {"skew", K.skew}};
+  }
+  return j;
+}
+
+std::vector<std::string> keys_of(const OrderedJson& j) {
+  std::vector<std::string> keys;
+  for (auto it = j.begin(); it != j.end(); ++it) keys.push_back(it.key());
+  return keys;
+}
+
 // Ten points in general position, in front of a camera with a generic pose.
 std::vector<pnpkit::Vec3> ten_points(const pnpkit::Mat3& R, const pnpkit::Vec3& t, Rng& rng) {
   std::vector<pnpkit::Vec3> points;
@@ -841,4 +898,114 @@ TEST_CASE("json: the n >= 4 fields map a hand-made Result field by field", "[jso
   REQUIRE_FALSE(l.at("configuration").contains("triple"));
   REQUIRE(l.at("configuration").at("ill_conditioned") == false);
   REQUIRE_FALSE(l.contains("least_squares"));
+}
+
+TEST_CASE("json: a ransac object maps onto RansacOptions, with the defaults for the rest", "[json]") {
+  const pnpkit::RansacOptions defaults;
+  SECTION("no ransac object, no RANSAC") { REQUIRE_FALSE(parse_ok(equilateral()).ransac); }
+  SECTION("normalized points: threshold; the defaults") {
+    Json j = equilateral();
+    j["ransac"] = {{"threshold", 0.004}};
+    const pj::ParsedProblem p = parse_ok(j);
+    REQUIRE(p.ransac);
+    REQUIRE(p.ransac->threshold == 0.004);
+    REQUIRE(p.ransac->confidence == defaults.confidence);
+    REQUIRE(p.ransac->max_iterations == defaults.max_iterations);
+    REQUIRE(p.ransac->seed == defaults.seed);
+  }
+  SECTION("every field, integers as C++ writes them (signed)") {
+    Json j = equilateral();
+    j["ransac"] = {{"threshold", 1}, {"confidence", 0.99}, {"max_iterations", 500}, {"seed", 7}};
+    const pj::ParsedProblem p = parse_ok(j);
+    REQUIRE(p.ransac->threshold == 1);
+    REQUIRE(p.ransac->confidence == 0.99);
+    REQUIRE(p.ransac->max_iterations == 500);
+    REQUIRE(p.ransac->seed == 7);
+  }
+  SECTION("pixels: threshold_px; a seed up to 2^64 - 1") {
+    Json j = equilateral();
+    j["intrinsics"] = {{"fx", 800}, {"fy", 800}, {"cx", 320}, {"cy", 240}};
+    j["ransac"] = Json::parse(R"({"threshold_px": 2.5, "seed": 18446744073709551615})");
+    const pj::ParsedProblem p = parse_ok(j);
+    REQUIRE(p.ransac->threshold == 2.5);
+    REQUIRE(p.ransac->seed == 18446744073709551615ull);
+  }
+  SECTION("bearings: threshold, in radians") {
+    const Json j = Json::parse(
+        R"({"object_points": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], "bearings": [[0, 0, 1], [0.2, 0, 1], [0, 0.2, 1]],)"
+        R"( "ransac": {"threshold": 0.002}})");
+    REQUIRE(parse_ok(j).ransac->threshold == 0.002);
+  }
+}
+
+TEST_CASE("json: ransac's value errors come from the core, with the id", "[json]") {
+  Rng rng(Catch::getResultCapture().getCurrentTestName());
+  Json j = problem_json(outlier_scene(rng, 20, 0.2, 1.0).problem);
+  j["id"] = "robust";
+  const std::vector<std::pair<Json, std::string>> cases = {
+      {{{"threshold_px", 0}}, "ransac threshold"},
+      {{{"threshold_px", -1.5}}, "ransac threshold"},
+      {{{"threshold_px", 2}, {"confidence", 1}}, "ransac confidence"},
+      {{{"threshold_px", 2}, {"confidence", -0.1}}, "ransac confidence"},
+      {{{"threshold_px", 2}, {"max_iterations", 0}}, "ransac max_iterations"},
+  };
+  for (const auto& [options, field] : cases) {
+    j["ransac"] = options;
+    INFO(j["ransac"].dump());
+    bool ok = true;
+    const OrderedJson out = pj::solve_json(j, &ok);
+    REQUIRE_FALSE(ok);
+    REQUIRE(out.at("id") == "robust");
+    REQUIRE(out.at("error").at("code") == "invalid_input");
+    REQUIRE_THAT(out.at("error").at("message").get<std::string>(), Catch::Contains(field));
+  }
+  SECTION("n = 3 has no redundancy") {
+    Json p3p = equilateral();
+    p3p["ransac"] = {{"threshold", 0.01}};
+    const OrderedJson out = pj::solve_json(p3p);
+    REQUIRE(out.at("error").at("code") == "invalid_count");
+    REQUIRE_THAT(out.at("error").at("message").get<std::string>(), Catch::Contains("at least 4 points"));
+  }
+}
+
+TEST_CASE("json: with ransac the result adds a ransac object last, equal to the C++ answer", "[json]") {
+  Rng rng(Catch::getResultCapture().getCurrentTestName());
+  for (const pnpkit::ImageKind kind :
+       {pnpkit::ImageKind::pixels, pnpkit::ImageKind::normalized, pnpkit::ImageKind::bearings}) {
+    const bool pixels = kind == pnpkit::ImageKind::pixels;
+    const pnpkit::testing::OutlierScene s = outlier_scene(rng, 40, 0.25, 1.0, kind);
+    Json j = problem_json(s.problem);
+    j["id"] = "robust";
+    const Json plain = Json::parse(pj::to_line(pj::solve_json(j)));
+    pnpkit::RansacOptions o;
+    o.threshold = pixels ? 3 : 3.0 / 800;
+    o.max_iterations = 3000;
+    o.seed = 11;
+    j["ransac"] = {{pixels ? "threshold_px" : "threshold", o.threshold}, {"max_iterations", 3000}, {"seed", 11}};
+    INFO(j["ransac"].dump());
+    bool ok = false;
+    const OrderedJson out = pj::solve_json(j, &ok);
+    REQUIRE(ok);
+    REQUIRE(keys_of(out) == std::vector<std::string>{"id", "configuration", "distance", "rotation", "orthogonal",
+                                                           "least_squares", "ransac"});
+    Json back = Json::parse(pj::to_line(out));
+    const Json robust = back.at("ransac");
+    back.erase("ransac");
+    REQUIRE(back == plain);  // the ordinary solve of all the points, unchanged
+
+    const pnpkit::RansacResult r = require_ok(pnpkit::ransac(s.problem, o));
+    std::vector<std::string> keys = {"inliers", "iterations", "R", "t", "center", "rms_px", "residual"};
+    if (!pixels) keys.erase(keys.begin() + 5);
+    REQUIRE(keys_of(out.at("ransac")) == keys);
+    REQUIRE(robust.at("inliers").get<std::vector<int>>() == r.inliers);
+    REQUIRE(robust.at("iterations").get<int>() == r.iterations);
+    require_matrix3(OrderedJson(robust.at("R")), "R");
+    for (std::size_t a = 0; a < 3; ++a)
+      for (std::size_t b = 0; b < 3; ++b)
+        require_same(robust.at("R")[a][b].get<double>(), r.pose.R(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)), "R");
+    require_same_vec(robust.at("t"), r.pose.t, "t");
+    require_same_vec(robust.at("center"), r.center, "center");
+    if (pixels) require_same(robust.at("rms_px").get<double>(), *r.rms_px, "rms_px");
+    require_same(robust.at("residual").get<double>(), r.residual, "residual");
+  }
 }

@@ -50,6 +50,7 @@ static_assert(PNP_CASE_III == static_cast<int>(pnpkit::P3PCase::iii), "case iii"
 static_assert(PNP_CASE_IV == static_cast<int>(pnpkit::P3PCase::iv), "case iv");
 static_assert(PNP_MESSAGE_CAPACITY >= 2, "PNP_MESSAGE_CAPACITY");
 static_assert(PNP_MAX_DEPTH_RATIOS == 4, "a quartic has at most 4 roots");
+static_assert(std::numeric_limits<unsigned long long>::digits == 64, "pnp_ransac_options_t.seed is a 64-bit seed");
 
 namespace {
 
@@ -617,6 +618,57 @@ pnp_status_t solve_impl(const pnp_problem_t* problem, const pnp_options_t* optio
   return PNP_OK;
 }
 
+// options (NULL: the defaults) -> pnpkit::RansacOptions. Only what the C types allow and the C++
+// ones cannot hold is checked here; the value checks are ransac()'s.
+bool to_ransac_options(const pnp_ransac_options_t* options, pnpkit::RansacOptions& out, Failure& failure) {
+  pnp_ransac_options_t o;
+  pnp_ransac_options_default(&o);
+  if (options != nullptr) o = *options;
+  constexpr auto kMostIterations = static_cast<std::size_t>(std::numeric_limits<int>::max());
+  if (o.max_iterations > kMostIterations) {
+    failure = {PNP_ERR_INVALID_INPUT, "options->max_iterations is " + count_text(o.max_iterations) + ", more than " +
+                                          count_text(kMostIterations)};
+    return false;
+  }
+  out.threshold = o.threshold;
+  out.confidence = o.confidence;
+  out.max_iterations = static_cast<int>(o.max_iterations);
+  out.seed = o.seed;
+  return true;
+}
+
+pnp_status_t ransac_impl(const pnp_problem_t* problem, const pnp_ransac_options_t* options, pnp_ransac_result_t& result,
+                         unsigned char* inlier_mask) {
+  Failure failure{PNP_OK, {}};
+  CxxProblem cxx;
+  pnpkit::RansacOptions opts;
+  if (!to_problem(problem, cxx, failure) || !to_ransac_options(options, opts, failure))
+    return report(result.message, failure);
+  if (cxx.distance_only)
+    return report(result.message, PNP_ERR_INVALID_INPUT,
+                  "problem->image_kind is PNP_IMAGE_NONE: ransac needs object_points and an image side");
+  const pnpkit::Outcome<pnpkit::RansacResult> o = pnpkit::ransac(cxx.problem, opts);
+  if (!o.ok()) return report(result.message, Failure{to_c(o.error.status), o.error.message});
+  const pnpkit::RansacResult& r = o.value;
+  const std::size_t n = problem->n;
+  for (int i : r.inliers)
+    if (i < 0 || static_cast<std::size_t>(i) >= n)
+      return report(result.message, PNP_ERR_INTERNAL, "internal error: an inlier index is out of range");
+  from_mat3(r.pose.R, result.R);
+  from_vec3(r.pose.t, result.t);
+  from_vec3(r.center, result.center);
+  result.inlier_count = r.inliers.size();
+  result.iterations = static_cast<std::size_t>(r.iterations);
+  result.rms_px = r.rms_px ? *r.rms_px : std::numeric_limits<double>::quiet_NaN();
+  result.residual = r.residual;
+  if (inlier_mask != nullptr) {
+    std::memset(inlier_mask, 0, n);
+    for (int i : r.inliers) inlier_mask[i] = 1;
+  }
+  result.message[0] = '\0';
+  return PNP_OK;
+}
+
 pnp_status_t classify_impl(const pnp_problem_t* problem, const pnp_options_t* options, pnp_result_t& result) {
   std::memset(&result.configuration, 0, sizeof result.configuration);
   Failure failure{PNP_OK, {}};
@@ -788,6 +840,15 @@ void pnp_options_default(pnp_options_t* options) {
   options->definitions = PNP_DEF_ALL;
 }
 
+void pnp_ransac_options_default(pnp_ransac_options_t* options) {
+  if (options == nullptr) return;
+  const pnpkit::RansacOptions defaults;
+  options->threshold = defaults.threshold;
+  options->confidence = defaults.confidence;
+  options->max_iterations = static_cast<size_t>(defaults.max_iterations);
+  options->seed = defaults.seed;
+}
+
 const char* pnp_case_name(pnp_case_t c) { return pnpkit::case_name(static_cast<pnpkit::P3PCase>(raw_enum(c))); }
 
 const char* pnp_case_meaning(pnp_case_t c) { return pnpkit::case_meaning(static_cast<pnpkit::P3PCase>(raw_enum(c))); }
@@ -802,6 +863,14 @@ pnp_status_t pnp_classify(const pnp_problem_t* problem, const pnp_options_t* opt
   if (result == nullptr) return PNP_ERR_NULL_POINTER;
   result->message[0] = '\0';
   return guarded(result->message, [&] { return classify_impl(problem, options, *result); });
+}
+
+pnp_status_t pnp_ransac(const pnp_problem_t* problem, const pnp_ransac_options_t* options, pnp_ransac_result_t* result,
+                        unsigned char* inlier_mask) {
+  if (result == nullptr) return PNP_ERR_NULL_POINTER;
+  std::memset(result, 0, sizeof *result);
+  result->rms_px = std::numeric_limits<double>::quiet_NaN();
+  return guarded(result->message, [&] { return ransac_impl(problem, options, *result, inlier_mask); });
 }
 
 pnp_status_t pnp_rays(const pnp_problem_t* problem, double* rays, size_t capacity) {

@@ -39,17 +39,15 @@ Outcome<Pose> pose_from_depths(const std::vector<Vec3>& object_points, const std
     if (!(std::abs(depths[i]) > 0) || !std::isfinite(depths[i]))
       return Outcome<Pose>::failure(Status::degenerate_configuration,
                                     "depth " + std::to_string(i) + " is zero or not finite: the point would be at the optical centre");
-  Mat3 object_frame, camera_frame;
-  const Vec3 P1 = depths[0] * rays[0], P2 = depths[1] * rays[1], P3 = depths[2] * rays[2];
+  Mat3 object_frame;
   if (!geometry::triangle_frame(object_points[0], object_points[1], object_points[2], object_frame))
     return Outcome<Pose>::failure(Status::degenerate_configuration,
                                   "object_points[0..2] are collinear: the pose is not determined");
-  if (!geometry::triangle_frame(P1, P2, P3, camera_frame))
+  Outcome<Pose> out;
+  if (!geometry::triangle_motion(object_frame, object_points[0], depths[0] * rays[0], depths[1] * rays[1],
+                                 depths[2] * rays[2], out.value.R, out.value.t))
     return Outcome<Pose>::failure(Status::degenerate_configuration,
                                   "the points x_i m_i are collinear: the pose is not determined");
-  Outcome<Pose> out;
-  out.value.R = camera_frame * object_frame.transpose();
-  out.value.t = P1 - out.value.R * object_points[0];
   return out;
 }
 

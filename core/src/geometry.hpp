@@ -35,6 +35,19 @@ inline bool triangle_frame(const Eigen::Vector3d& p1, const Eigen::Vector3d& p2,
   return true;
 }
 
+// (3.5): the rotation R and translation t with P_i = R M_i + t for a triangle M1M2M3 and a congruent
+// triangle P1P2P3, from their frames (Fig. 1); object_frame is triangle_frame(M1, M2, M3) and m1 is
+// M1. Returns false when P1 P2 P3 are collinear to rounding level.
+inline bool triangle_motion(const Eigen::Matrix3d& object_frame, const Eigen::Vector3d& m1, const Eigen::Vector3d& p1,
+                            const Eigen::Vector3d& p2, const Eigen::Vector3d& p3, Eigen::Matrix3d& R,
+                            Eigen::Vector3d& t) {
+  Eigen::Matrix3d camera_frame;
+  if (!triangle_frame(p1, p2, p3, camera_frame)) return false;
+  R = camera_frame * object_frame.transpose();
+  t = p1 - R * m1;
+  return true;
+}
+
 // Twice the triangle's area over its longest side squared: 0 for collinear points, and
 // invariant to scale. It is the sine-like measure the classification compares with tolerance.
 inline double collinearity(const Eigen::Vector3d& p1, const Eigen::Vector3d& p2, const Eigen::Vector3d& p3) {

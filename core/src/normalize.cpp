@@ -2,8 +2,9 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
-#include "pnpkit/pnpkit.hpp"
+#include "normalize.hpp"
 
 namespace pnpkit {
 
@@ -56,7 +57,7 @@ void fill_point_distances(Normalized& out) {
 
 }  // namespace
 
-Outcome<Normalized> normalize(const Problem& problem, const Options& options) {
+Outcome<Normalized> detail::normalize_rays(const Problem& problem, const Options& options) {
   using O = Outcome<Normalized>;
   Error error;
   if (!check_tolerance(options, error)) return O::failure(error.status, error.message);
@@ -116,12 +117,20 @@ Outcome<Normalized> normalize(const Problem& problem, const Options& options) {
     if (!out.bearings[i].allFinite() || !std::isfinite(out.rays[i].squaredNorm()))
       return O::failure(Status::not_finite, "the ray of " + where(image_field, i) + " overflows: its coordinates are too large");
   }
+  return O{std::move(out), {}};
+}
+
+Outcome<Normalized> normalize(const Problem& problem, const Options& options) {
+  using O = Outcome<Normalized>;
+  O o = detail::normalize_rays(problem, options);
+  if (!o.ok()) return o;
+  Normalized& out = o.value;
   out.cosines.resize(out.n, out.n);
   for (int i = 0; i < out.n; ++i)
     for (int j = 0; j < out.n; ++j) out.cosines(i, j) = std::clamp(out.bearings[i].dot(out.bearings[j]), -1.0, 1.0);
   fill_point_distances(out);
   if (!out.distances.allFinite()) return O::failure(Status::not_finite, "object_points are too large: their distances overflow");
-  return O{out, {}};
+  return o;
 }
 
 Outcome<Normalized> normalize(const DistanceProblem& problem, const Options& options) {

@@ -304,6 +304,44 @@ PNP_API pnp_status_t pnp_construct_mirror_pair(const pnp_problem_t* p3p, int sol
                                                size_t lambda_count, double* object_points, double* image_points,
                                                size_t capacity_points, size_t* n_out);
 
+/* ---- Robust estimation with outliers (n >= 4): RANSAC ----
+ * RANSAC whose samples are solved by the P3P of Section 5.1, with local optimization by the
+ * least-squares refinement: the pose most points fit within the threshold, refined on those points.
+ * A point behind the camera is never an inlier. The same seed gives the same answer on every
+ * platform (the samples come from the C++ standard's mt19937_64 through a sampler of pnpkit's own). */
+typedef struct pnp_ransac_options_t {
+  double threshold;          /* inlier threshold on the reprojection error: pixels for PNP_IMAGE_PIXELS,
+                                normalized image units for PNP_IMAGE_NORMALIZED, radians for PNP_IMAGE_BEARINGS */
+  double confidence;         /* in (0, 1); default 0.999 */
+  size_t max_iterations;     /* >= 1; default 10000 */
+  unsigned long long seed;   /* default 0 */
+} pnp_ransac_options_t;
+
+typedef struct pnp_ransac_result_t {
+  double R[9];               /* row-major, the pose refined on its inliers */
+  double t[3];
+  double center[3];
+  size_t inlier_count;
+  size_t iterations;         /* samples drawn, degenerate (nearly collinear) ones included */
+  double rms_px;             /* rms reprojection error over the inliers in pixels; NaN without intrinsics */
+  double residual;           /* largest ray angle (rad) over the inliers */
+  char message[PNP_MESSAGE_CAPACITY];  /* on error: what and where; "" on success */
+} pnp_ransac_result_t;
+
+/* threshold 2 (pixels), confidence 0.999, max_iterations 10000, seed 0. */
+PNP_API void pnp_ransac_options_default(pnp_ransac_options_t* options);
+
+/* The pose most points fit, for n >= 4 points with object points (not PNP_IMAGE_NONE).
+ * problem, result: required. options: NULL means pnp_ransac_options_default.
+ * inlier_mask: optional (NULL), n bytes, set to 1 for inliers and 0 otherwise; written on success
+ * only, and never past n bytes.
+ * On error every number of result is 0 (rms_px NaN) and result->message says what is wrong:
+ * PNP_ERR_INVALID_INPUT for a bad option (the message names the field) or PNP_IMAGE_NONE,
+ * PNP_ERR_INVALID_COUNT for n < 4, PNP_ERR_DEGENERATE_CONFIGURATION when no sample gave a pose that
+ * its test point fits, and the errors of pnp_solve for bad input. */
+PNP_API pnp_status_t pnp_ransac(const pnp_problem_t* problem, const pnp_ransac_options_t* options,
+                                pnp_ransac_result_t* result, unsigned char* inlier_mask);
+
 #ifdef __cplusplus
 }
 #endif

@@ -18,6 +18,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <utility>
@@ -284,6 +285,37 @@ std::vector<double> common_depth_ratios(const DepthRatioQuartics& quartics);
 // Largest angle (radians) between m_i and R M_i + t.
 double ray_angle_residual(const std::vector<Vec3>& object_points, const std::vector<Vec3>& rays,
                           const Mat3& R, const Vec3& t);
+
+// ---------------------------------------------------------------------------------------------
+// Robust estimation with outliers (n >= 4): RANSAC on P3P samples (Section 5.1), with local
+// optimization by the least-squares refinement. The method is described in core/src/ransac.hpp.
+struct RansacOptions {
+  // Inlier threshold on the reprojection error, in the problem's own units: pixels with intrinsics,
+  // normalized image units for normalized points, radians (the ray angle) for bearings.
+  double threshold = 2;
+  double confidence = 0.999;   // in (0, 1): the wanted probability of drawing one all-inlier sample
+  int max_iterations = 10000;  // >= 1: the most samples drawn
+  std::uint64_t seed = 0;      // one seed gives one answer, on every platform
+};
+
+struct RansacResult {
+  Pose pose;                     // the best pose, refined by least squares on its inliers
+  Vec3 center = Vec3::Zero();    // O = -R^T t
+  std::vector<int> inliers;      // the points that pose was refined on, ascending
+  int iterations = 0;            // samples drawn, degenerate ones included
+  std::optional<double> rms_px;  // root mean square reprojection error over the inliers, with intrinsics
+  double residual = 0;           // largest angle (rad) between m_i and R M_i + t over the inliers
+};
+
+// The pose most points fit within options.threshold, for n >= 4 points with object points.
+// solve_options.tolerance is that of the P3P solves; the Problem overload checks it as normalize does.
+// Errors: invalid_input for a bad option (the message names it) or a problem without object
+// points, invalid_count for n < 4, degenerate_configuration when no sample gave a pose that its
+// test point fits (every sample nearly collinear, or nothing within the threshold).
+Outcome<RansacResult> ransac(const Problem& problem, const RansacOptions& options, const Options& solve_options = {});
+// The same from a normalized problem (the n x n matrices are not used).
+Outcome<RansacResult> ransac(const Normalized& problem, const RansacOptions& options,
+                             const Options& solve_options = {});
 
 // ---------------------------------------------------------------------------------------------
 // Theorem 3: four solutions for any triangle (Section 4).
