@@ -30,6 +30,9 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 set(PNPKIT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
 add_subdirectory(core)
+if(EMSCRIPTEN)
+  add_subdirectory(wasm)  # scripts/build-wasm.sh
+endif()
 if(PNPKIT_BUILD_CLI OR PNPKIT_BUILD_TESTS)
   add_subdirectory(cli)
 endif()

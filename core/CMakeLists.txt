@@ -28,6 +28,10 @@ target_include_directories(pnpkit_objects
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(pnpkit_objects PUBLIC Eigen3::Eigen)
 target_compile_options(pnpkit_objects PRIVATE ${PNPKIT_WARNINGS} -ffp-contract=off)
+# Native and wasm must give the same numbers. Eigen's SSE2 kernels sum in another order than its
+# scalar code (what the wasm build runs), so native runs the scalar code too: it measured no
+# slower on P3P. PUBLIC, because the C++ API passes Eigen types, whose layout this changes.
+target_compile_definitions(pnpkit_objects PUBLIC EIGEN_DONT_VECTORIZE)
 target_compile_definitions(pnpkit_objects PRIVATE PNPKIT_BUILDING)
 set_target_properties(pnpkit_objects PROPERTIES
   POSITION_INDEPENDENT_CODE ON
@@ -40,6 +44,7 @@ add_library(pnpkit_static STATIC $<TARGET_OBJECTS:pnpkit_objects>)
 foreach(lib pnpkit_shared pnpkit_static)
   target_include_directories(${lib} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_link_libraries(${lib} PUBLIC Eigen3::Eigen)
+  target_compile_definitions(${lib} PUBLIC EIGEN_DONT_VECTORIZE)
   set_target_properties(${lib} PROPERTIES OUTPUT_NAME pnpkit)
 endforeach()
 set_target_properties(pnpkit_shared PROPERTIES
