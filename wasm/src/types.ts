@@ -128,6 +128,8 @@ export interface RansacResult {
   center: Vec3;
   /** Present with intrinsics. */
   rms_px?: number;
+  /** The largest ray angle (rad) over the inliers. */
+  residual: number;
 }
 
 export interface Result {
