@@ -1,11 +1,22 @@
 #!/usr/bin/env bash
-# The README's test command: install the dependencies, configure build/ (Release, Ninja, tests on),
-# build, and run the test suite.
+# The README's test command: install the dependencies, then
+#   1. the native build (build/: Release, Ninja, tests on) and its ctest suite;
+#   2. the wasm build and its TypeScript API, tested under Node against the native CLI;
+#   3. the web calculator, built and tested in headless Chromium.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 bash scripts/install-deps.sh
 
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DPNPKIT_BUILD_TESTS=ON
+echo "== native build and tests"
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DPNPKIT_BUILD_TESTS=ON -DPNPKIT_BUILD_CLI=ON
 cmake --build build
 ctest --test-dir build --output-on-failure -j2
+
+echo "== wasm build and TypeScript API tests (Node)"
+npm run build -w wasm
+PNPKIT_CLI="$PWD/build/cli/pnpkit" npm test -w wasm
+
+echo "== web calculator: build and browser tests (headless Chromium)"
+npm run typecheck -w web
+npm test -w web
