@@ -15,6 +15,8 @@ test("the atlas runs at 256x256 and a clicked cell moves the camera there", asyn
   console.log(`# atlas: ${await text(page, "atlas-time")}`);
   const cells = await page.getByTestId("atlas-histogram").locator("li").evaluateAll((li) => li.reduce((s, e) => s + Number(e.dataset.cells), 0));
   assert.equal(cells, 256 * 256);
+  await page.getByTestId("atlas").scrollIntoViewIfNeeded();
+  await shot(page, "atlas-equilateral-h2");
 
   const canvas = page.getByTestId("atlas-canvas");
   await canvas.scrollIntoViewIfNeeded();
@@ -30,7 +32,7 @@ test("the atlas runs at 256x256 and a clicked cell moves the camera there", asyn
   const near = result.centers.some((c) => Math.hypot(c[0] - O[0], c[1] - O[1], c[2] - O[2]) < 0.02 * Math.hypot(...O));
   assert.ok(near, `a rotation solution sits at the picked centre ${O}: ${JSON.stringify(result.centers)}`);
   await page.getByTestId("atlas").scrollIntoViewIfNeeded();
-  await shot(page, "laptop-atlas");
+  await shot(page, "atlas-after-pick");
   assert.deepEqual(errors, []);
 });
 
