@@ -41,8 +41,9 @@ export const DEFINITIONS: Record<DefinitionName, number> = {
   orthogonal: C.PNP_DEF_ORTHOGONAL,
 };
 const DEFINITION_LIST = '"distance", "rotation", "orthogonal"';
-// "construction" is informational (written by `pnpkit construct`) and ignored, as by the CLI.
-const KNOWN = new Set(["id", "object_points", "image_points", "intrinsics", "bearings", "distances", "ray_angles",
+/** The fields a problem may have. "construction" is informational (written by `pnpkit construct`)
+ * and ignored, as by the CLI. */
+export const PROBLEM_FIELDS: ReadonlySet<string> = new Set(["id", "object_points", "image_points", "intrinsics", "bearings", "distances", "ray_angles",
   "definitions", "tolerance", "construction", "ransac"]);
 const INTRINSICS = new Set(["fx", "fy", "cx", "cy", "skew"]);
 const RANSAC = new Set(["threshold_px", "threshold", "confidence", "max_iterations", "seed"]);
@@ -230,7 +231,7 @@ export class Reader {
       if (typeof j.id !== "string") this.invalid("id is not a string");
       id = j.id;
     }
-    for (const k of keys(j)) if (!KNOWN.has(k)) this.invalid(`unknown field ${quoted(k)}`);
+    for (const k of keys(j)) if (!PROBLEM_FIELDS.has(k)) this.invalid(`unknown field ${quoted(k)}`);
 
     const hasDefinitions = has(j, "definitions");
     let definitions = hasDefinitions ? this.definitions(j.definitions) : C.PNP_DEF_ALL;

@@ -4,7 +4,7 @@
 import { loadPnpkit, PnpError, type Pnpkit } from "pnpkit";
 import type { Intrinsics, Problem, Result, Vec3 } from "pnpkit";
 import "../style.css";
-import "./view.css"; // also pulled in by the lazily loaded scene chunk; the page needs it from the start
+import "./view.css"; // the 3D view's styles too: its chunk loads later, and the page needs them from the start
 import { AtlasPanel } from "./atlas";
 import { centroid, lookAt } from "./camera";
 import { renderClassification } from "./classification";

@@ -1,6 +1,6 @@
 // The import box: JSON in the interchange format, or CSV with columns X,Y,Z,u,v (or X,Y,Z,bx,by,bz),
 // header optional. CSV cells are kept as typed, so a bad one is marked in the table, not refused.
-import type { Problem } from "pnpkit";
+import { PROBLEM_FIELDS, type Problem } from "pnpkit";
 import { columnsOf, draftOf, emptyRow, parseNumber, type Draft, type InputMode } from "./draft";
 
 /** What the pasted text describes; `current` supplies the intrinsics and options CSV has no room for. */
@@ -24,6 +24,9 @@ function parseProblem(text: string): Problem {
     }
   }
   if (typeof value !== "object" || value === null || Array.isArray(value)) throw new Error("the JSON must be one problem object");
+  // A misspelt field ("tolerence") would otherwise be dropped without a word.
+  const unknown = Object.keys(value).filter((k) => !PROBLEM_FIELDS.has(k));
+  if (unknown.length) throw new Error(`unknown field${unknown.length > 1 ? "s" : ""} ${unknown.map((k) => `"${k}"`).join(", ")}`);
   return value as Problem;
 }
 

@@ -18,7 +18,6 @@ import {
 } from "./scene_build";
 import { collectMarkers, sameRef, type Marker, type SolutionRef } from "./scene_markers";
 import { triangleFrame } from "./scene_triangle";
-import "./view.css";
 
 export type { SolutionRef } from "./scene_markers";
 

@@ -236,6 +236,11 @@ test("export and import round-trip the interchange format; CSV imports too", asy
   await page.getByTestId("io-text").fill("{not json");
   await page.getByTestId("import").click();
   assert.match(await text(page, "io-message"), /Import failed: not valid JSON/);
+  // A misspelt field is refused, not dropped; the problem on the page stays.
+  await page.getByTestId("io-text").fill(exported.replace('"object_points"', '"tolerence":1e-6,"object_points"'));
+  await page.getByTestId("import").click();
+  assert.match(await text(page, "io-message"), /Import failed: unknown field "tolerence"/);
+  assert.deepEqual(await counts(), ["4 / 4", "4 / 4", "8 / 8"]);
   await page.locator("#io summary").click();
   assert.deepEqual(errors, []);
 });
