@@ -76,6 +76,7 @@ export class AtlasPanel {
   private frame: TriangleFrame | null = null;
   private camera: Vec3 | null = null;
   private drawn: Drawn | null = null;
+  private overlayFrame = 0;
   private pickListeners: ((center: Vec3) => void)[] = [];
 
   constructor(
@@ -241,7 +242,17 @@ export class AtlasPanel {
     else if (!current) this.status.textContent = "Give a finite height, azimuth and a positive half-width.";
     else if (!this.drawn) this.status.textContent = "Press “Run atlas” to compute the map.";
     else this.status.textContent = stale ? "The settings or the triangle changed: run the atlas again." : "";
-    this.drawOverlay();
+    this.scheduleOverlay();
+  }
+
+  /** Draws the overlay at the next frame: its layout reads would otherwise force a reflow on every
+   * edit, and several edits in one frame need only one drawing. */
+  private scheduleOverlay(): void {
+    if (this.overlayFrame) return;
+    this.overlayFrame = requestAnimationFrame(() => {
+      this.overlayFrame = 0;
+      this.drawOverlay();
+    });
   }
 
   private drawOverlay(): void {
