@@ -15,7 +15,14 @@ export function renderClassification(root: HTMLElement, result: Result): void {
     ...fact("Rays", c.rays, "class-rays"),
     ...fact(
       "Conditioning",
-      el("span", { class: c.ill_conditioned ? "warn" : "" }, `${c.ill_conditioned ? "ill-conditioned" : "well-conditioned"}, condition number ${num(c.condition_number, 4)}`),
+      el(
+        "span",
+        { class: c.ill_conditioned ? "warn" : "" },
+        // 0 means the route computed none (a collinear family, say): not a perfect 0.
+        c.condition_number > 0
+          ? `${c.ill_conditioned ? "ill-conditioned" : "well-conditioned"}, condition number ${num(c.condition_number, 4)}`
+          : `${c.ill_conditioned ? "ill-conditioned" : "not flagged"}; no condition number on this route`,
+      ),
       "class-conditioning",
     ),
     ...(c.triple ? fact("Triple used", c.triple.map(pointName).join(" "), "class-triple") : []),

@@ -79,6 +79,9 @@ export class SceneView {
   private selectListeners: ((sel: SolutionRef | null) => void)[] = [];
   private framing: Framing | null = null;
   private pendingFrame = 0;
+  // setData's drawing waits for the next frame: an edit handler returns at once, and several
+  // edits within one frame build the scene once.
+  private pendingData: { problem: Problem; result: Result | null } | null = null;
   private pointerDown: { x: number; y: number } | null = null;
 
   constructor(container: HTMLElement) {
@@ -120,12 +123,16 @@ export class SceneView {
 
   setData(problem: Problem, result: Result | null): void {
     if (!this.renderer) return;
+    this.pendingData = { problem, result };
+    this.requestRender();
+  }
+
+  private build(problem: Problem, result: Result | null): void {
     this.clear();
     const points = problem.object_points ?? [];
     this.message.textContent = points.length ? "" : "No object points to draw (a distance-only problem).";
     if (!points.length) {
       this.renderLegend(false, new Set(), false);
-      this.requestRender();
       return;
     }
     const pointSphere = new THREE.Sphere().setFromPoints(points.map((p) => new THREE.Vector3(...p)));
@@ -310,6 +317,10 @@ export class SceneView {
   private requestRender(): void {
     if (this.pendingFrame || !this.renderer) return;
     this.pendingFrame = requestAnimationFrame(() => {
+      const data = this.pendingData;
+      this.pendingData = null;
+      // Built while this frame is still pending, so that build's own requests are this frame.
+      if (data) this.build(data.problem, data.result);
       this.pendingFrame = 0;
       this.renderer?.render(this.scene, this.camera);
       this.placeLabels();

@@ -34,6 +34,7 @@ const EXPECTED = [
       assert.match(await text(page, "family"), /Theorem 6/);
       assert.match(await text(page, "family-pose"), /θ = 0°/);
       assert.match(await text(page, "class-points"), /collinear/);
+      assert.match(await text(page, "class-conditioning"), /no condition number on this route/);
     },
   ],
   [
