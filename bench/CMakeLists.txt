@@ -21,13 +21,21 @@ pnpkit_bench(pnpkit_bench_p3p_accuracy p3p_accuracy.cpp)
 # OpenCV is found (libopencv-dev; for this comparison only). Without OpenCV it reports pnpkit alone.
 find_package(OpenCV QUIET COMPONENTS core calib3d)
 pnpkit_bench(pnpkit_bench_pnp_noisy pnp_noisy_accuracy.cpp)
+# Robust PnP against solvePnPRansac (n = 100, 500, 2000; 10, 30, 60% outliers), and the n-point
+# solve's time against SQPnP and EPnP (n = 10, 100, 1000), on the same terms.
+pnpkit_bench(pnpkit_bench_ransac ransac_vs_opencv.cpp)
+pnpkit_bench(pnpkit_bench_pnp_speed pnp_speed.cpp)
+foreach(name pnpkit_bench_pnp_noisy pnpkit_bench_ransac pnpkit_bench_pnp_speed)
+  if(OpenCV_FOUND)
+    target_include_directories(${name} SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+    target_link_libraries(${name} PRIVATE opencv_core opencv_calib3d)
+    target_compile_definitions(${name} PRIVATE PNPKIT_HAVE_OPENCV)
+  endif()
+endforeach()
 if(OpenCV_FOUND)
-  target_include_directories(pnpkit_bench_pnp_noisy SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-  target_link_libraries(pnpkit_bench_pnp_noisy PRIVATE opencv_core opencv_calib3d)
-  target_compile_definitions(pnpkit_bench_pnp_noisy PRIVATE PNPKIT_HAVE_OPENCV)
-  message(STATUS "pnpkit_bench_pnp_noisy: comparing with OpenCV ${OpenCV_VERSION}")
+  message(STATUS "pnpkit benches: comparing with OpenCV ${OpenCV_VERSION}")
 else()
-  message(STATUS "pnpkit_bench_pnp_noisy: OpenCV not found, pnpkit alone")
+  message(STATUS "pnpkit benches: OpenCV not found, pnpkit alone")
 endif()
 
 # A search for P4P problems with 5 Def 3 solutions (Theorem 4's bound; Result 3, Fig. 6): a mirror

@@ -178,6 +178,26 @@ inline std::string file_value(int argc, char** argv, int& i, Usage usage) {
   usage_error("unknown argument " + arg, usage);
 }
 
+// The options of the timing benchmarks (ransac_vs_opencv.cpp, pnp_speed.cpp): --problems P,
+// --seed S and --json FILE; anything else is other_argument's.
+struct RunOptions {
+  std::uint64_t problems = 0, seed = 1;
+  std::string json_path;
+};
+
+inline RunOptions run_options(int argc, char** argv, std::uint64_t default_problems, Usage usage) {
+  RunOptions o;
+  o.problems = default_problems;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--problems") o.problems = u64_value(argc, argv, i, usage);
+    else if (arg == "--seed") o.seed = u64_value(argc, argv, i, usage);
+    else if (arg == "--json") o.json_path = file_value(argc, argv, i, usage);
+    else other_argument(arg, usage);
+  }
+  return o;
+}
+
 // --- JSON (hand-written: numbers round-trip with 17 significant digits, non-finite -> null) -----
 
 inline std::string json_number(double v) {
@@ -204,6 +224,22 @@ inline std::string json_string(const std::string& s) {
     }
   }
   return out + "\"";
+}
+
+// A timing benchmark's JSON summary: its name, the machine, build, run options and fields (each
+// "\"key\": value", or none), then one JSON object per result row.
+inline bool write_json_report(const std::string& path, const std::string& benchmark, const RunOptions& run,
+                              const std::vector<std::string>& fields, const std::vector<std::string>& rows) {
+  std::ofstream out(path);
+  if (!out) return false;
+  out << "{\n  \"benchmark\": " << json_string(benchmark) << ",\n  \"machine\": " << json_string(machine_description())
+      << ",\n  \"build\": " << json_string(build_description()) << ",\n  \"problems_per_setting\": " << run.problems
+      << ",\n  \"seed\": " << run.seed;
+  for (const std::string& f : fields) out << ",\n  " << f;
+  out << ",\n  \"results\": [";
+  for (std::size_t k = 0; k < rows.size(); ++k) out << (k ? ",\n    " : "\n    ") << rows[k];
+  out << "\n  ]\n}\n";
+  return static_cast<bool>(out);
 }
 
 // The last line of a report: where the JSON summary went (stdout), or that it could not be written

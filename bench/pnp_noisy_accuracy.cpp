@@ -46,6 +46,8 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/core/version.hpp>
+
+#include "bench_opencv.hpp"
 #endif
 
 namespace {
@@ -170,20 +172,7 @@ void run_pnpkit(Record& r, const Sample& s, std::uint64_t seed) {
 
 // --- OpenCV ------------------------------------------------------------------------------------
 #ifdef PNPKIT_HAVE_OPENCV
-struct CvInput {
-  std::vector<cv::Point3d> object;
-  std::vector<cv::Point2d> image;
-  cv::Mat K, dist;
-};
-
-CvInput to_cv(const Sample& s) {
-  CvInput in;
-  for (const Vec3& M : s.object_points) in.object.emplace_back(M.x(), M.y(), M.z());
-  for (const Vec2& p : s.pixels) in.image.emplace_back(p.x(), p.y());
-  in.K = (cv::Mat_<double>(3, 3) << kFocal, 0, kCx, 0, kFocal, kCy, 0, 0, 1);
-  in.dist = cv::Mat::zeros(4, 1, CV_64F);
-  return in;
-}
+CvInput to_cv(const Sample& s) { return pnpkit::bench::to_cv(s.object_points, s.pixels, {kFocal, kFocal, kCx, kCy, 0.0}); }
 
 void run_opencv(Record& r, const Sample& s, const CvInput& in, int flag, std::uint64_t seed) {
   cv::Mat rvec, tvec;
@@ -205,19 +194,13 @@ void run_opencv(Record& r, const Sample& s, const CvInput& in, int flag, std::ui
     note(r, "seed " + hex(seed) + ": " + what);
     return;
   }
-  if (rvec.total() != 3 || tvec.total() != 3) {
+  Mat3 R;
+  Vec3 t;
+  if (!from_cv(rvec, tvec, R, t)) {
     ++r.no_pose;
     note(r, "seed " + hex(seed) + ": solvePnP succeeded without a 3-vector pose");
     return;
   }
-  cv::Mat rmat;
-  rvec.convertTo(rvec, CV_64F);
-  tvec.convertTo(tvec, CV_64F);
-  cv::Rodrigues(rvec, rmat);
-  Mat3 R;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) R(i, j) = rmat.at<double>(i, j);
-  const Vec3 t(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2));
   add_pose(r, s, R, t);
 }
 #endif

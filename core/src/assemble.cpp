@@ -9,7 +9,11 @@
 namespace pnpkit::detail {
 
 p3p::TripleData triple_data(const Normalized& p, const std::array<int, 3>& k) {
-  const double d01 = p.distances(k[0], k[1]), d02 = p.distances(k[0], k[2]), d12 = p.distances(k[1], k[2]);
+  // The matrix where normalize() built it; the same numbers from the points where it did not.
+  const auto d = [&](int a, int b) {
+    return p.distances.size() ? p.distances(a, b) : (p.object_points[a] - p.object_points[b]).norm();
+  };
+  const double d01 = d(k[0], k[1]), d02 = d(k[0], k[2]), d12 = d(k[1], k[2]);
   if (p.bearings.empty())
     return p3p::triple_from_cosines(p.cosines(k[0], k[1]), p.cosines(k[0], k[2]), p.cosines(k[1], k[2]), d01, d02, d12);
   return p3p::triple_from_bearings({p.bearings[k[0]], p.bearings[k[1]], p.bearings[k[2]]}, d01, d02, d12);

@@ -31,6 +31,9 @@ Error coincidence_error(const Normalized& p, double tolerance);
 
 // The route for n >= 4 (Sections 3, 4, 5.2 and 6). result already carries the classification.
 Outcome<Result> solve_pnp(const Normalized& p, const Options& options, Result result);
+// The least-squares route alone for n >= 4 points (solve_least_squares): the starts of the route
+// solve_pnp would take, and only the one that fits every point best refined. p needs no n x n matrices.
+Outcome<LeastSquaresSolution> least_squares_route(const Normalized& p, const Options& options);
 
 }  // namespace pnpkit::detail
 

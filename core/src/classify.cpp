@@ -59,6 +59,10 @@ void note_condition(Configuration& c, double condition, const char* what) {
   }
 }
 
+}  // namespace
+
+namespace detail {
+
 // n >= 4 points: collinear, coplanar or general, each decided to within tolerance as a ratio of
 // the out-of-line or out-of-plane spread to the points' extent.
 void classify_points(const Normalized& p, double tol, Configuration& c) {
@@ -93,10 +97,6 @@ void classify_points(const Normalized& p, double tol, Configuration& c) {
   note_condition(c, 1 / plane_spread, "nearly coplanar");
 }
 
-}  // namespace
-
-namespace detail {
-
 std::optional<std::array<int, 3>> collinear_triple(const Normalized& p, double tolerance) {
   if (p.n > kMaxCollinearTripleCheck) return std::nullopt;
   for (int i = 0; i < p.n; ++i)
@@ -120,7 +120,7 @@ Configuration classify(const Normalized& p, const Options& options) {
     c.notes.push_back("Control points " + label(pair->first) + " and " + label(pair->second) +
                       " coincide: they give one constraint where the problem needs two.");
   } else if (p.has_points && p.n >= 4) {
-    classify_points(p, tol, c);
+    detail::classify_points(p, tol, c);
   } else {
     const double measure = p.has_points
                                ? geometry::collinearity(p.object_points[0], p.object_points[1], p.object_points[2])

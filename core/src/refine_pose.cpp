@@ -232,10 +232,14 @@ Cost evaluate(const Model& m, const Mat3& R, const Vec3& t, Mat6* H = nullptr, V
     }
     c.sum += r.squaredNorm();
     if (H) {
-      H->noalias() += J.transpose() * J;
+      // The upper triangle of J^T J only, in the order Eigen's product sums (the same bits): the
+      // accumulation is most of an iteration's time at large n.
+      for (int b = 0; b < 6; ++b)
+        for (int a = 0; a <= b; ++a) (*H)(a, b) += J(0, a) * J(0, b) + J(1, a) * J(1, b);
       g->noalias() += J.transpose() * r;
     }
   }
+  if (H) *H = H->selfadjointView<Eigen::Upper>();
   return c;
 }
 
@@ -357,7 +361,9 @@ std::vector<LeastSquaresSolution> least_squares(const Normalized& p, const std::
     if (!r.converged) continue;
     Minimum minimum;
     Vec6 g;
-    const Cost c = evaluate(m, r.pose.R, r.pose.t, &minimum.H, &g);
+    // H serves only to merge minima: a single start has none to merge with.
+    const bool merging = starts.size() > 1;
+    const Cost c = evaluate(m, r.pose.R, r.pose.t, merging ? &minimum.H : nullptr, merging ? &g : nullptr);
     if (c.invalid > 0 || !std::isfinite(c.sum)) continue;  // a point behind the camera
     minimum.pose = r.pose;
     minimum.cost = c.sum;

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "assemble.hpp"
+#include "normalize.hpp"
 #include "p3p_depth_ratio.hpp"
 #include "pnpkit/pnpkit.hpp"
 
@@ -108,6 +109,17 @@ Outcome<Result> solve(const DistanceProblem& problem, const Options& options) {
   const Outcome<Normalized> p = normalize(problem, options);
   if (!p.ok()) return Outcome<Result>::failure(p.error.status, p.error.message);
   return solve(p.value, options);
+}
+
+Outcome<LeastSquaresSolution> solve_least_squares(const Problem& problem, const Options& options) {
+  using O = Outcome<LeastSquaresSolution>;
+  // The rays without the n x n matrices: nothing on this route looks at every pair.
+  const Outcome<Normalized> p = detail::normalize_rays(problem, options);
+  if (!p.ok()) return O::failure(p.error.status, p.error.message);
+  if (p.value.n < 4)
+    return O::failure(Status::invalid_count,
+                      "the least-squares route needs at least 4 points; got " + std::to_string(p.value.n));
+  return detail::least_squares_route(p.value, options);
 }
 
 }  // namespace pnpkit

@@ -8,6 +8,7 @@
 // Every route also refines its candidates on the reprojection error: the least-squares set.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "assemble.hpp"
@@ -275,6 +276,42 @@ Outcome<Result> collinear_route(const Normalized& p, const Options& options, Res
 }
 
 }  // namespace
+
+Outcome<LeastSquaresSolution> least_squares_route(const Normalized& p, const Options& options) {
+  using O = Outcome<LeastSquaresSolution>;
+  Configuration configuration;
+  classify_points(p, options.tolerance, configuration);
+  std::vector<Pose> starts;
+  if (configuration.points == PointConfiguration::collinear) {
+    return O::failure(Status::degenerate_configuration,
+                      "the control points are collinear: the least-squares minima form a circle about their line "
+                      "(Theorem 6), and none is singled out");
+  } else if (configuration.points == PointConfiguration::coplanar) {
+    const Outcome<Pose> linear = linear::solve_coplanar(p);
+    if (!linear.ok()) return O::failure(linear.error.status, linear.error.message);
+    starts.push_back(linear.value);
+    if (const auto twin = linear::planar_ambiguity_twin(p, linear.value)) starts.push_back(*twin);
+  } else {
+    for (const Candidate& c : triple_candidates(p, choose_triple(p, options.tolerance), options.tolerance, configuration))
+      if (c.det > 0) starts.push_back(c.pose);
+    if (starts.empty() && p.n >= 6)
+      if (const Outcome<Pose> dlt = linear::solve_dlt(p); dlt.ok()) starts.push_back(dlt.value);
+  }
+  // Refining every start on every point is what the exact route spends its time on; the start with
+  // the lowest reprojection cost is almost always in the basin of the best minimum, so it alone is.
+  const Pose* best = nullptr;
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (const Pose& start : starts)
+    if (const double cost = refine::reprojection_cost(p, start); !best || cost < best_cost) {
+      best = &start;
+      best_cost = cost;
+    }
+  std::vector<LeastSquaresSolution> found = best ? refine::least_squares(p, {*best}) : std::vector<LeastSquaresSolution>{};
+  if (found.empty())
+    return O::failure(Status::degenerate_configuration,
+                      "no pose to refine, or its refinement did not converge in front of the camera");
+  return O{found.front(), {}};
+}
 
 Outcome<Result> solve_pnp(const Normalized& p, const Options& options, Result result) {
   using O = Outcome<Result>;

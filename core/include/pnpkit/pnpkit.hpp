@@ -246,6 +246,14 @@ Outcome<Result> solve(const Problem& problem, const Options& options = {});
 Outcome<Result> solve(const DistanceProblem& problem, const Options& options = {});
 // The same, from an already normalized problem.
 Outcome<Result> solve(const Normalized& problem, const Options& options = {});
+// The least-squares route alone: the local minimum of the reprojection error reached from the
+// lowest-cost start, without the exact sets, the classification notes or the n x n matrices (O(n)
+// time and memory). It is usually solve()'s least_squares[0] (on every tested problem), but it
+// refines one start where solve() refines all, so on an ill-conditioned problem it may stop in
+// another minimum. n >= 4 points that are neither collinear nor coincident.
+// Errors: those of normalize(), invalid_count for n < 4, degenerate_configuration for collinear
+// points (a circle of minima, Theorem 6) or when no start converges.
+Outcome<LeastSquaresSolution> solve_least_squares(const Problem& problem, const Options& options = {});
 
 // ---------------------------------------------------------------------------------------------
 // Conversions X <-> x <-> (R, t): Result 1 and the chain of Section 3.
