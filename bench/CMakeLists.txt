@@ -30,6 +30,15 @@ else()
   message(STATUS "pnpkit_bench_pnp_noisy: OpenCV not found, pnpkit alone")
 endif()
 
+# P3P speed over 10^6 Lambda Twist problems: pnpkit's fast P3P and full solve(), OpenCV's solveP3P
+# (P3P and AP3P) side by side when OpenCV is found, and pnp_p3p_batch on 1 and 2 threads.
+pnpkit_bench(pnpkit_bench_p3p_speed p3p_speed.cpp)
+if(OpenCV_FOUND)
+  target_include_directories(pnpkit_bench_p3p_speed SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(pnpkit_bench_p3p_speed PRIVATE opencv_core opencv_calib3d)
+  target_compile_definitions(pnpkit_bench_p3p_speed PRIVATE PNPKIT_HAVE_OPENCV)
+endif()
+
 # A search for P4P problems with 5 Def 3 solutions (Theorem 4's bound; Result 3, Fig. 6): a mirror
 # pair with M4 on the line O O', plus 3 more P3P candidates that fit M4. Nelder-Mead with seeded
 # restarts, then Levenberg-Marquardt. Usage: pnpkit_p4p_five_search [restarts] [seed] [out.jsonl];

@@ -6,6 +6,7 @@ set(PNPKIT_SOURCES
   src/quartic.cpp
   src/polish_depths.cpp
   src/p3p_depth_ratio.cpp
+  src/p3p_poses.cpp
   src/depth_ratio_system.cpp
   src/coplanar.cpp
   src/collinear_family.cpp

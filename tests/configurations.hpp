@@ -183,6 +183,32 @@ std::string describe_distances(const List& list) {
   return os.str();
 }
 
+// A camera at O with a random orientation, and bearings scaled by random positive factors.
+struct P3PScene {
+  std::array<Vec3, 3> M;
+  Vec3 O;
+  Mat3 R;
+  std::array<Vec3, 3> bearings;
+  Vec3 X;  // true distances |M_i - O|
+};
+
+inline P3PScene make_scene(Rng& rng, const std::array<Vec3, 3>& M, const Vec3& O) {
+  P3PScene s{M, O, rng.rotation(), {}, {}};
+  s.bearings = bearings_from(M, s.R, O);
+  for (int i = 0; i < 3; ++i) {
+    s.X[i] = (M[i] - O).norm();
+    s.bearings[i] *= rng.uniform(0.2, 5);
+  }
+  return s;
+}
+
+inline std::string describe_scene(const P3PScene& s) {
+  std::ostringstream os;
+  os << "M = " << describe(s.M[0]) << ", " << describe(s.M[1]) << ", " << describe(s.M[2]) << "; O = " << describe(s.O)
+     << "; true X = " << describe(s.X);
+  return os.str();
+}
+
 }  // namespace pnpkit::testing
 
 #endif

@@ -1718,6 +1718,42 @@ static void check_ransac(void) {
   CHECK(strstr(r.message, "PNP_IMAGE_NONE") != NULL, "PNP_IMAGE_NONE: message \"%s\"", r.message);
 }
 
+/* The fast P3P on Theorem 3's construction: all four constructed poses, and the batch equal to it. */
+static void check_p3p_fast(void) {
+  const double T[9] = {0.3, -0.2, 0.5, 2.3, -0.2, 0.5, 1.05, 1.3, 0.5};
+  const double M2[18] = {0.3, -0.2, 0.5, 2.3, -0.2, 0.5, 1.05, 1.3, 0.5, 0, 0, 0, 1, 0, 0, 2, 0, 0};
+  pnp_theorem3_t c;
+  double R[36], t[12], b2[18], RB[72], tB[24];
+  unsigned char counts[2];
+  size_t count = 7, k, j, i;
+  pnp_status_t st;
+
+  g_section = "fast p3p";
+  CHECK_STATUS(pnp_construct_theorem3(T, 2.0, &c), PNP_OK);
+  st = pnp_p3p(T, c.bearings, R, t, &count);
+  CHECK_STATUS(st, PNP_OK);
+  CHECK(count == 4, "count %zu", count);
+  for (k = 0; k < 4; ++k) {
+    int found = 0;
+    for (j = 0; j < count; ++j) {
+      double gap = 0;
+      for (i = 0; i < 9; ++i) gap = fmax(gap, fabs(R[9 * j + i] - c.R[k][i]));
+      for (i = 0; i < 3; ++i) gap = fmax(gap, fabs(t[3 * j + i] - c.t[k][i]));
+      found = found || gap < 1e-9;
+    }
+    CHECK(found, "constructed pose %zu not found", k);
+  }
+  /* Two problems: the same, then collinear points. */
+  for (i = 0; i < 9; ++i) b2[i] = b2[9 + i] = c.bearings[i];
+  CHECK_STATUS(pnp_p3p_batch(2, M2, b2, RB, tB, counts, 2), PNP_ERR_DEGENERATE_CONFIGURATION);
+  CHECK(counts[0] == 4 && counts[1] == 0, "counts %d %d", counts[0], counts[1]);
+  CHECK(memcmp(RB, R, sizeof R) == 0 && memcmp(tB, t, sizeof t) == 0, "%s", "batch differs from pnp_p3p");
+  CHECK_STATUS(pnp_p3p(T, c.bearings, R, t, NULL), PNP_ERR_NULL_POINTER);
+  CHECK_STATUS(pnp_p3p(NULL, c.bearings, R, t, &count), PNP_ERR_NULL_POINTER);
+  CHECK(count == 0, "count %zu after an error", count);
+  CHECK_STATUS(pnp_p3p_batch(2, M2, NULL, RB, tB, counts, 1), PNP_ERR_NULL_POINTER);
+}
+
 int main(void) {
   fixture f;
   make_equilateral(&f);
@@ -1739,6 +1775,7 @@ int main(void) {
   check_mirror_pair(&f);
   check_atlas();
   check_ransac();
+  check_p3p_fast();
   printf("%d passed, %d failed\n", g_passed, g_failed);
   return g_failed == 0 ? 0 : 1;
 }

@@ -14,34 +14,8 @@ namespace {
 using namespace pnpkit;
 using namespace pnpkit::testing;
 
-// A camera at O with a random orientation, and bearings scaled by random positive factors.
-struct Scene {
-  std::array<Vec3, 3> M;
-  Vec3 O;
-  Mat3 R;
-  std::array<Vec3, 3> bearings;
-  Vec3 X;  // true distances |M_i - O|
-};
-
-Scene make_scene(Rng& rng, const std::array<Vec3, 3>& M, const Vec3& O) {
-  Scene s{M, O, rng.rotation(), {}, {}};
-  s.bearings = bearings_from(M, s.R, O);
-  for (int i = 0; i < 3; ++i) {
-    s.X[i] = (M[i] - O).norm();
-    s.bearings[i] *= rng.uniform(0.2, 5);
-  }
-  return s;
-}
-
-std::string describe_scene(const Scene& s) {
-  std::ostringstream os;
-  os << "M = " << describe(s.M[0]) << ", " << describe(s.M[1]) << ", " << describe(s.M[2]) << "; O = " << describe(s.O)
-     << "; true X = " << describe(s.X);
-  return os.str();
-}
-
 // The true pose is among the rotation solutions.
-int count_true_pose(const Scene& s, const Result& r, double tol) {
+int count_true_pose(const P3PScene& s, const Result& r, double tol) {
   int n = 0;
   for (const PoseSolution& p : r.rotation.solutions)
     n += rotation_error(p.R, s.R) <= tol && (p.center - s.O).norm() <= tol * s.X.maxCoeff();
@@ -53,7 +27,7 @@ struct Unit {
   double c12, c13, c23, d12, A, k;
 };
 
-Unit unit_data(const Scene& s) {
+Unit unit_data(const P3PScene& s) {
   const Vec3 b1 = s.bearings[0].normalized(), b2 = s.bearings[1].normalized(), b3 = s.bearings[2].normalized();
   const double d12 = (s.M[0] - s.M[1]).norm(), d13 = (s.M[0] - s.M[2]).norm(), d23 = (s.M[1] - s.M[2]).norm();
   return {b1.dot(b2), b1.dot(b3), b2.dot(b3), d12, (d12 * d12 + d13 * d13 - d23 * d23) / (2 * d12 * d12),
@@ -94,7 +68,7 @@ TEST_CASE("case (ii): OM3 perpendicular to M1M2", "[core]") {
     if (c13 < 0.05 || c23 < 0.05) continue;
     if (std::abs(unit_normal(M).dot(O - M[0])) < 0.1) continue;
     ++built;
-    const Scene s = make_scene(rng, M, O);
+    const P3PScene s = make_scene(rng, M, O);
     INFO(describe_scene(s));
     REQUIRE(std::abs(cos_ray3_side12(s.bearings, s.X)) < 1e-13);
 
@@ -151,7 +125,7 @@ TEST_CASE("case (iii): OM3 perpendicular to OM1 and OM2", "[core]") {
     M[2] = O + rng.uniform(0.5, 4) / axis.norm() * axis;                     // lambda > 0
     if (std::abs(vertex_cosine(M, 0)) < 0.05 || flatness(M) < 0.05) continue;  // angle M2M1M3 != 90 degrees
     ++built;
-    const Scene s = make_scene(rng, M, O);
+    const P3PScene s = make_scene(rng, M, O);
     INFO(describe_scene(s) << ", cos at M1 " << vertex_cosine(M, 0));
     REQUIRE(std::abs(std::cos(angle_of(M[0] - O, M[2] - O))) < 1e-13);
     REQUIRE(std::abs(std::cos(angle_of(M[1] - O, M[2] - O))) < 1e-13);
@@ -205,7 +179,7 @@ TEST_CASE("case (iv): case (iii) with a right angle at M1", "[core]") {
     const Vec3 O = M[0] + rng.uniform(0.3, 4) * f;
     const Vec3 axis = (M[0] - O).cross(M[1] - O);
     M[2] = O + rng.uniform(0.3, 4) / axis.norm() * axis;
-    const Scene s = make_scene(rng, M, O);
+    const P3PScene s = make_scene(rng, M, O);
     INFO("configuration " << k << ": " << describe_scene(s));
     REQUIRE(std::abs(vertex_cosine(M, 0)) < 1e-13);
     // (C4): angle M1M3M2 < angle M1OM2 < 90 degrees holds for this construction.

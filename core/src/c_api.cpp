@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "parallel.hpp"
 #include "pnpkit/pnpkit.hpp"
 
 // ---- pnp_status_t and pnpkit::Status are one enum. ----
@@ -50,6 +51,7 @@ static_assert(PNP_CASE_III == static_cast<int>(pnpkit::P3PCase::iii), "case iii"
 static_assert(PNP_CASE_IV == static_cast<int>(pnpkit::P3PCase::iv), "case iv");
 static_assert(PNP_MESSAGE_CAPACITY >= 2, "PNP_MESSAGE_CAPACITY");
 static_assert(PNP_MAX_DEPTH_RATIOS == 4, "a quartic has at most 4 roots");
+static_assert(PNP_P3P_MAX_POSES == 4, "P3PPoses holds 4 (Theorem 1)");
 static_assert(std::numeric_limits<unsigned long long>::digits == 64, "pnp_ransac_options_t.seed is a 64-bit seed");
 
 namespace {
@@ -937,6 +939,58 @@ pnp_status_t pnp_mirror_pose(const double triangle[9], const double R[9], const 
     from_mat3(mirrored.R, R_mirror);
     from_vec3(mirrored.t, t_mirror);
     return PNP_OK;
+  });
+}
+
+namespace {
+// One pnp_p3p problem, arrays already checked: no allocation, nothing thrown.
+pnp_status_t p3p_one(const double* object_points, const double* bearings, double* R, double* t, size_t* count) {
+  const std::array<Vec3, 3> M{to_vec3(object_points), to_vec3(object_points + 3), to_vec3(object_points + 6)};
+  const std::array<Vec3, 3> m{to_vec3(bearings), to_vec3(bearings + 3), to_vec3(bearings + 6)};
+  pnpkit::P3PPoses poses;
+  const pnpkit::Status status = pnpkit::p3p_poses(M, m, poses);
+  *count = static_cast<size_t>(poses.count);
+  for (int k = 0; k < poses.count; ++k) {
+    from_mat3(poses.R[k], R + 9 * k);
+    from_vec3(poses.t[k], t + 3 * k);
+  }
+  return to_c(status);
+}
+}  // namespace
+
+pnp_status_t pnp_p3p(const double object_points[9], const double bearings[9], double R[36], double t[12],
+                     size_t* count) {
+  if (count != nullptr) *count = 0;
+  if (object_points == nullptr || bearings == nullptr || R == nullptr || t == nullptr || count == nullptr)
+    return PNP_ERR_NULL_POINTER;
+  return p3p_one(object_points, bearings, R, t, count);
+}
+
+pnp_status_t pnp_p3p_batch(size_t problems, const double* object_points, const double* bearings, double* R, double* t,
+                           unsigned char* counts, unsigned threads) {
+  if (problems == 0) return PNP_OK;
+  if (object_points == nullptr || bearings == nullptr || R == nullptr || t == nullptr || counts == nullptr)
+    return PNP_ERR_NULL_POINTER;
+  return guarded(nullptr, [&] {
+    // Each range keeps its first failure; the lowest index over the ranges is the call's.
+    constexpr size_t kNone = std::numeric_limits<size_t>::max();
+    struct FirstFailure {
+      size_t index = kNone;
+      pnp_status_t status = PNP_OK;
+    };
+    std::vector<FirstFailure> failures(pnpkit::detail::batch_threads(threads, problems));
+    pnpkit::detail::parallel_chunks(problems, threads, [&](size_t begin, size_t end, unsigned k) {
+      for (size_t i = begin; i < end; ++i) {
+        size_t count = 0;
+        const pnp_status_t s = p3p_one(object_points + 9 * i, bearings + 9 * i, R + 36 * i, t + 12 * i, &count);
+        counts[i] = static_cast<unsigned char>(count);
+        if (s != PNP_OK && failures[k].index == kNone) failures[k] = {i, s};
+      }
+    });
+    FirstFailure first;
+    for (const FirstFailure& f : failures)
+      if (f.index < first.index) first = f;
+    return first.status;
   });
 }
 

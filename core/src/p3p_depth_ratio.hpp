@@ -32,8 +32,49 @@
 
 #include "pnpkit/pnpkit.hpp"
 #include "polish_depths.hpp"
+#include "quartic.hpp"
 
 namespace pnpkit::p3p {
+
+// The polynomials of (5.5), for unit rays, in the shifted unknowns z = y2 - 1 and w = y3 - 1, and
+// with cos theta_ij = 1 - q_ij / 2. For a small, distant triangle every depth ratio is near 1 and
+// every cosine near 1, and the coefficients in y2 would be differences of numbers near 1. Here
+// they are built from q_ij = |b_i - b_j|^2 alone, with the O(1) parts cancelled by hand:
+//   |u|^2 = q12 + q12 z + z^2,   m1.u = -q12/2 + c12 z,   m3.u = (q13 - q23)/2 + c23 z,
+// and, with D = N - m3.u, the quartic E = N^2 - 2 c13 N (m3.u) + (1 - k|u|^2)(m3.u)^2 becomes
+//   E = D^2 + q13 N (m3.u) - k |u|^2 (m3.u)^2.
+struct Elimination {
+  const TripleData& q;
+  double A, k;
+
+  explicit Elimination(const TripleData& data)
+      : q(data),
+        A((data.d12 * data.d12 + data.d13 * data.d13 - data.d23 * data.d23) / (2 * data.d12 * data.d12)),
+        k((data.d13 * data.d13) / (data.d12 * data.d12)) {}
+
+  std::array<double, 3> U() const { return {q.q12, q.q12, 1.0}; }  // |u|^2
+  // N = A|u|^2 + m1.u
+  std::array<double, 3> N_coefficients() const { return {A * q.q12 - q.q12 / 2, A * q.q12 + q.c12, A}; }
+  std::array<double, 2> S() const { return {(q.q13 - q.q23) / 2, q.c23}; }  // m3.u
+
+  double u2(double z) const { return q.q12 + (q.q12 + z) * z; }
+  double N(double z) const {
+    const auto n = N_coefficients();
+    return (n[2] * z + n[1]) * z + n[0];
+  }
+
+  poly::Quartic E() const {
+    // D = N - m3.u, whose constant and linear terms are small: c12 - c23 = (q23 - q12) / 2.
+    const std::array<double, 3> D{A * q.q12 - q.q12 / 2 - (q.q13 - q.q23) / 2, A * q.q12 + (q.q23 - q.q12) / 2, A};
+    const std::array<double, 3> S2 = poly::multiply(S(), S());
+    const poly::Quartic DD = poly::multiply(D, D);
+    const poly::Quartic NS = poly::multiply(N_coefficients(), std::array<double, 3>{S()[0], S()[1], 0.0});
+    const poly::Quartic US2 = poly::multiply(U(), S2);
+    poly::Quartic E{};
+    for (int i = 0; i < 5; ++i) E[i] = DD[i] + q.q13 * NS[i] - k * US2[i];
+    return E;
+  }
+};
 
 struct DistanceSolutions {
   int count = 0;

@@ -91,4 +91,14 @@ Polished polish_distances(const TripleData& q, Eigen::Vector3d X, int max_iterat
   return best;
 }
 
+double newton_polish(const TripleData& q, Eigen::Vector3d& X, int max_steps) {
+  for (int it = 0; it < max_steps; ++it) {
+    Eigen::Vector3d step;
+    if (!newton_step(q, X, step)) break;
+    X -= step;
+    if (step.cwiseAbs().maxCoeff() <= 1e-10 * X.cwiseAbs().maxCoeff()) break;
+  }
+  return relative_residual(q, X);
+}
+
 }  // namespace pnpkit::p3p

@@ -47,6 +47,11 @@ struct Polished {
 // from a solution, or near a double one (danger cylinder), need many steps; most take 3-5.
 Polished polish_distances(const TripleData& data, Eigen::Vector3d X, int max_iterations = 30);
 
+// The fast path's polish: at most max_steps Newton steps on X in place, stopping after a step below
+// 1e-10 |X| (quadratic convergence leaves rounding-level error after it), without
+// polish_distances' best-iterate bookkeeping and error estimate. Returns the final relative_residual.
+double newton_polish(const TripleData& data, Eigen::Vector3d& X, int max_steps);
+
 }  // namespace pnpkit::p3p
 
 #endif

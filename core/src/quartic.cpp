@@ -50,6 +50,17 @@ void balance(M& m) {
 double derivative(const Quartic& c, double y) {
   return ((4 * c[4] * y + 3 * c[3]) * y + 2 * c[2]) * y + c[1];
 }
+
+// Newton's method on the polynomial c itself from y; a step is kept only when it lowers |c(y)|.
+void polish_root(const Quartic& c, double& y, int iterations) {
+  for (int it = 0; it < iterations; ++it) {
+    const double f = evaluate(c, y), df = derivative(c, y);
+    if (df == 0) break;
+    const double next = y - f / df;
+    if (!std::isfinite(next) || std::abs(evaluate(c, next)) >= std::abs(f)) break;
+    y = next;
+  }
+}
 }  // namespace
 
 double evaluate(const Quartic& c, double y) { return (((c[4] * y + c[3]) * y + c[2]) * y + c[1]) * y + c[0]; }
@@ -96,15 +107,8 @@ int companion_roots(const Quartic& c, int degree, std::array<double, 4>& roots) 
   for (int i = 0; i < degree; ++i) {
     // EigenSolver returns complex eigenvalues of a real matrix as conjugate pairs: keep one.
     if (ev[i].imag() < 0) continue;
-    // Newton polish on the polynomial itself; a step is kept only when it lowers |c(y)|.
     double y = ev[i].real();
-    for (int it = 0; it < 3; ++it) {
-      const double f = evaluate(c, y), df = derivative(c, y);
-      if (df == 0) break;
-      const double next = y - f / df;
-      if (!std::isfinite(next) || std::abs(evaluate(c, next)) >= std::abs(f)) break;
-      y = next;
-    }
+    polish_root(c, y, 3);
     roots[count++] = y;
   }
   return count;
@@ -124,6 +128,56 @@ int root_candidates(const Quartic& c, std::array<double, 4>& roots) {
   // a vanishing leading coefficient gets fixed-capacity storage of the lower degree.
   if (degree == 4) return companion_roots<Eigen::Matrix4d>(c, degree, roots);
   return companion_roots<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4>>(c, degree, roots);
+}
+
+namespace {
+
+// The largest real root of m^3 + a m^2 + b m + c, by Cardano's formula (one real root) or the
+// trigonometric form (three), then polished.
+double largest_cubic_root(double a, double b, double c) {
+  const double P = b - a * a / 3, Q = (2 * a * a / 27 - b / 3) * a + c;
+  const double disc = Q * Q / 4 + P * P * P / 27;
+  double t;
+  if (disc >= 0) {
+    // u^3 = -Q/2 - sign(Q) sqrt(disc) has no cancellation; t = u - P / (3u).
+    const double u = std::cbrt(-Q / 2 - std::copysign(std::sqrt(disc), Q));
+    t = u == 0 ? 0 : u - P / (3 * u);
+  } else {
+    const double r = std::sqrt(-P / 3);
+    t = 2 * r * std::cos(std::acos(std::clamp(-Q / (2 * r * r * r), -1.0, 1.0)) / 3);
+  }
+  double m = t - a / 3;
+  polish_root({c, b, a, 1, 0}, m, 2);
+  return m;
+}
+
+}  // namespace
+
+int ferrari_real_roots(const Quartic& c, std::array<double, 4>& roots) {
+  const double scale = std::max({std::abs(c[0]), std::abs(c[1]), std::abs(c[2]), std::abs(c[3]), std::abs(c[4])});
+  if (!(std::abs(c[4]) > 1e-10 * scale) || !std::isfinite(scale)) return -1;
+  // Monic, then depressed by y = x - s: x^4 + p x^2 + q x + r.
+  const double a = c[3] / c[4], b = c[2] / c[4], cc = c[1] / c[4], d = c[0] / c[4];
+  const double s = a / 4, s2 = s * s;
+  const double p = b - 6 * s2, q = cc - 2 * b * s + 8 * s2 * s, r = d - cc * s + b * s2 - 3 * s2 * s2;
+  // (x^2 + p/2 + m)^2 - (sqrt(2m) x - q / (2 sqrt(2m)))^2 is the quartic when m solves the resolvent
+  // m^3 + p m^2 + (p^2/4 - r) m - q^2/8 = 0, whose largest root is positive when q != 0.
+  const double m = largest_cubic_root(p, p * p / 4 - r, -q * q / 8);
+  if (!(m > 1e-8 * (std::abs(p) + std::sqrt(std::abs(r)))) || !std::isfinite(m)) return -1;
+  const double w = std::sqrt(2 * m), h = q / (2 * w);
+  int count = 0;
+  for (const double sign : {1.0, -1.0}) {
+    // x^2 + sign w x + (p/2 + m - sign h) = 0
+    const double B = sign * w, C = p / 2 + m - sign * h;
+    const double disc = B * B - 4 * C;
+    if (std::abs(disc) <= 1e-8 * (B * B + 4 * std::abs(C))) return -1;
+    if (disc < 0) continue;
+    const double k = -0.5 * (B + std::copysign(std::sqrt(disc), B));
+    roots[count++] = k - s;
+    roots[count++] = C / k - s;
+  }
+  for (int i = 0; i < count; ++i) polish_root(c, roots[i], 2);
+  return count;
 }
 
 std::array<double, 3> deflate_double_root(const Quartic& c, double r) {

@@ -28,6 +28,10 @@ export interface PnpkitModule {
   _pnp_depths_from_pose(n: number, objectPoints: Pointer, rays: Pointer, R: Pointer, t: Pointer, depths: Pointer): Status;
   _pnp_pose_from_depths(n: number, objectPoints: Pointer, rays: Pointer, depths: Pointer, R: Pointer, t: Pointer): Status;
   _pnp_mirror_pose(triangle: Pointer, R: Pointer, t: Pointer, RMirror: Pointer, tMirror: Pointer): Status;
+  _pnp_p3p(objectPoints: Pointer, bearings: Pointer, R: Pointer, t: Pointer, count: Pointer): Status;
+  _pnp_p3p_batch(
+    problems: number, objectPoints: Pointer, bearings: Pointer, R: Pointer, t: Pointer, counts: Pointer,
+    threads: number): Status;
   _pnp_construct_theorem3(triangle: Pointer, height: number, out: Pointer): Status;
   _pnp_family_pose(problem: Pointer, family: Pointer, angle: number, R: Pointer, t: Pointer): Status;
   _pnp_depth_ratio_quartics(

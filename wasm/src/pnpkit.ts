@@ -21,6 +21,16 @@ export interface Pose {
 /** M1, M2, M3. */
 export type Triangle = [Vec3, Vec3, Vec3];
 
+/** pnp_p3p_batch's answers: problem i's count at counts[i], its poses' row-major R at R[36 i + 9 k] and
+ * t at t[12 i + 3 k]; status is "ok", or the status name of the first problem that failed its checks
+ * (its count is 0; the others are solved). */
+export interface P3PBatch {
+  counts: Uint8Array;
+  R: Float64Array;
+  t: Float64Array;
+  status: string;
+}
+
 /** pnp_options_default, in the problem's terms. */
 export interface DefaultOptions {
   tolerance: number;
@@ -65,6 +75,8 @@ export const C_FUNCTIONS: Record<string, keyof Pnpkit> = {
   pnp_depths_from_pose: "depthsFromPose",
   pnp_pose_from_depths: "poseFromDepths",
   pnp_mirror_pose: "mirrorPose",
+  pnp_p3p: "p3p",
+  pnp_p3p_batch: "p3pBatch",
   pnp_construct_theorem3: "constructTheorem3",
   pnp_family_pose: "familyPose",
   pnp_depth_ratio_quartics: "depthRatioQuartics",
@@ -254,6 +266,42 @@ export class Pnpkit {
       this.check(this.module._pnp_mirror_pose(frame.doubles(tri), frame.doubles(r), frame.doubles(tt), RMirror, tMirror),
                  "pnp_mirror_pose");
       return this.pose(RMirror, tMirror);
+    });
+  }
+
+  // ---- Fast P3P ----
+
+  /** The Def 2 poses of a P3P problem alone (at most 4), with no classification: bearings are the
+   * rays m_i, any nonzero length (normalized image points [u, v, 1] serve). */
+  p3p(objectPoints: Triangle, bearings: Triangle): Pose[] {
+    const M = this.reader.fixedRows(objectPoints, "object_points", 3, 3);
+    const m = this.reader.fixedRows(bearings, "bearings", 3, 3);
+    return this.heap.frame((frame) => {
+      const [R, t, count] = [frame.alloc(8 * 36), frame.alloc(8 * 12), frame.alloc(8)];
+      this.check(this.module._pnp_p3p(frame.doubles(M), frame.doubles(m), R, t, count), "pnp_p3p");
+      return Array.from({ length: this.heap.u32(count) }, (_, k) => this.pose(R + 72 * k, t + 24 * k));
+    });
+  }
+
+  /** Many P3P problems in one call: 9 doubles of object points and 9 of bearings per problem.
+   * threads: 0 for the hardware's concurrency; this build has no threads and runs every value as 1. */
+  p3pBatch(objectPoints: ArrayLike<number>, bearings: ArrayLike<number>, threads = 1): P3PBatch {
+    const r = this.reader;
+    if (objectPoints.length % 9 !== 0) r.invalid(`object_points has ${objectPoints.length} numbers, not a multiple of 9`);
+    if (bearings.length !== objectPoints.length)
+      r.invalid(`bearings has ${bearings.length} numbers, expected ${objectPoints.length}`);
+    const n = objectPoints.length / 9, th = r.integer(threads, "threads");
+    return this.heap.frame((frame) => {
+      const [R, t, counts] = [frame.alloc(8 * 36 * n), frame.alloc(8 * 12 * n), frame.alloc(n)];
+      const status = this.module._pnp_p3p_batch(n, frame.doubles(objectPoints), frame.doubles(bearings), R, t, counts, th);
+      if (status === C.PNP_ERR_NULL_POINTER || status === C.PNP_ERR_INTERNAL) this.check(status, "pnp_p3p_batch");
+      const m = this.module;
+      return {
+        counts: m.HEAPU8.slice(counts, counts + n),
+        R: m.HEAPF64.slice(R >> 3, (R >> 3) + 36 * n),
+        t: m.HEAPF64.slice(t >> 3, (t >> 3) + 12 * n),
+        status: this.statusName(status),
+      };
     });
   }
 

@@ -202,3 +202,24 @@ test("RANSAC rejects the outliers", () => {
   assert.ok(result.ransac.inliers.length >= 25 && ![2, 7, 19].some((i) => result.ransac.inliers.includes(i)));
   assertClose(pnpkit.ransac({ ...problem, ransac: { threshold_px: 2, seed: 1 } }), result.ransac);
 });
+
+test("p3p and p3pBatch: the fast P3P gives solve()'s rotation poses", () => {
+  const rays = NORMALIZED.map(([u, v]) => [u, v, 1]);
+  const poses = pnpkit.p3p(TRIANGLE, rays);
+  const result = pnpkit.solve(P3P);
+  assert.equal(poses.length, result.rotation.count);
+  // The same set; the order may differ where distances tie (this problem is symmetric).
+  const gap = (a, b) => Math.max(...a.map((x, i) => Math.abs(x - b[i])));
+  for (const s of result.rotation.solutions)
+    assert.ok(poses.some((p) => gap(p.R.flat(), s.R.flat()) < 1e-9 && gap(p.t, s.t) < 1e-9), `pose ${JSON.stringify(s.t)} missing`);
+  const flat = (rows) => rows.flat();
+  const batch = pnpkit.p3pBatch([...flat(TRIANGLE), ...flat(TRIANGLE)], new Float64Array([...flat(rays), NaN, ...flat(rays).slice(1)]), 2);
+  assert.equal(batch.status, "not_finite");
+  assert.deepEqual([...batch.counts], [poses.length, 0]);
+  poses.forEach((p, k) => {
+    assert.deepEqual([...batch.R.slice(9 * k, 9 * k + 9)], p.R.flat());
+    assert.deepEqual([...batch.t.slice(3 * k, 3 * k + 3)], p.t);
+  });
+  throwsPnp(() => pnpkit.p3p(TRIANGLE, [[0, 0, 1], [0, 0, 2], [0.1, 0, 1]]), "coincident_rays", 7, /^pnp_p3p: /);
+  throwsPnp(() => pnpkit.p3pBatch([1, 2, 3], [1, 2, 3]), "invalid_input", 9, "object_points has 3 numbers, not a multiple of 9");
+});

@@ -239,6 +239,32 @@ PNP_API pnp_status_t pnp_pose_from_depths(size_t n, const double* object_points,
 PNP_API pnp_status_t pnp_mirror_pose(const double triangle[9], const double R[9], const double t[3],
                                      double R_mirror[9], double t_mirror[3]);
 
+/* ---- Fast P3P: the Def 2 poses alone (Section 5.1) ----
+ * No classification and no heap allocation: for the inner loop of RANSAC and the like. The poses
+ * agree with pnp_solve's rotation solutions: the same count, and the same order (by X1, then X2,
+ * then X3) except between solutions whose distances tie to rounding.
+ * object_points: 9 doubles, M1 M2 M3. bearings: 9 doubles, the rays m_i, any nonzero length,
+ * pointing at the points (normalized image points (u, v, 1) serve).
+ * R: 36 doubles, pose k's row-major R at 9k; t: 12 doubles, pose k's at 3k; count: 0 to
+ * PNP_P3P_MAX_POSES. Only the first count poses are written.
+ * Statuses (then count is 0): PNP_ERR_NULL_POINTER, PNP_ERR_NOT_FINITE, PNP_ERR_INVALID_INPUT (a
+ * zero bearing), PNP_ERR_COINCIDENT_POINTS, PNP_ERR_COINCIDENT_RAYS (coincident or antipodal),
+ * PNP_ERR_DEGENERATE_CONFIGURATION (collinear points: their poses form Theorem 6's family), each
+ * decided to the default tolerance (1e-9) as pnp_solve decides it. */
+#define PNP_P3P_MAX_POSES 4
+PNP_API pnp_status_t pnp_p3p(const double object_points[9], const double bearings[9], double R[36], double t[12],
+                             size_t* count);
+
+/* pnp_p3p over many problems in one call. Problem i reads object_points[9i..9i+8] and
+ * bearings[9i..9i+8] and writes R[36i..], t[12i..] (as pnp_p3p) and counts[i].
+ * threads: 0 = the hardware's concurrency, 1 = the caller's thread only; a wasm build without
+ * pthreads runs every request on the caller's thread. A problem that fails pnp_p3p's checks gets
+ * counts[i] = 0 and the others are still solved; the call returns the status of the first such
+ * problem (lowest i), PNP_OK when there is none. PNP_ERR_NULL_POINTER (nothing written) when an
+ * array is NULL and problems > 0. */
+PNP_API pnp_status_t pnp_p3p_batch(size_t problems, const double* object_points, const double* bearings, double* R,
+                                   double* t, unsigned char* counts, unsigned threads);
+
 /* ---- Theorem 3 constructor (Section 4) ---- */
 typedef struct pnp_theorem3_t {
   int case_number;            /* 1: no right angle; 2: a right angle */

@@ -247,6 +247,22 @@ Outcome<Result> solve(const DistanceProblem& problem, const Options& options = {
 // The same, from an already normalized problem.
 Outcome<Result> solve(const Normalized& problem, const Options& options = {});
 
+// The fast P3P: the Def 2 poses alone, with no classification, no heap allocation and fixed-size
+// output (Section 5.1; core/src/p3p_poses.hpp says how). bearings are the rays m_i, any nonzero
+// length, pointing at the points. Poses are ordered by their distances (X1, then X2, then X3), as
+// solve() orders them (up to distances that tie to rounding), and agree with solve()'s rotation
+// solutions.
+struct P3PPoses {
+  int count = 0;              // 0 to 4 (Theorem 1's bound)
+  std::array<Mat3, 4> R;      // X_cam = R M + t
+  std::array<Vec3, 4> t;
+};
+// ok, or (nothing solved, count 0): not_finite, invalid_input (a zero bearing), coincident_points,
+// coincident_rays (coincident or antipodal), degenerate_configuration (collinear points, whose
+// poses form Theorem 6's family). The equalities are decided to Options{}.tolerance as solve()
+// decides them. A Status, not an Outcome: an Error's message could allocate.
+Status p3p_poses(const std::array<Vec3, 3>& object_points, const std::array<Vec3, 3>& bearings, P3PPoses& poses) noexcept;
+
 // ---------------------------------------------------------------------------------------------
 // Conversions X <-> x <-> (R, t): Result 1 and the chain of Section 3.
 // rays are the m_i of the problem (Normalized::rays).

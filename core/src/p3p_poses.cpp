@@ -1,0 +1,155 @@
+#include "p3p_poses.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "geometry.hpp"
+#include "p3p_depth_ratio.hpp"
+#include "pnpkit/pnpkit.hpp"
+
+namespace pnpkit::p3p {
+
+namespace {
+
+// What solve() accepts with default options: the (2.1) residual, and the geometric equalities.
+const double kTolerance = Options{}.tolerance;
+// From a closed-form root Newton needs 1 or 2 steps; one that needs more is near trouble.
+constexpr int kPolishSteps = 3;
+// Two solutions closer than this (relative) are near a double one: solve_distances decides.
+constexpr double kCoincident = 1e-7;
+
+// Gathers the candidates of one problem; every add returns false when the fast route should give
+// the problem up.
+class FastCollector {
+ public:
+  FastCollector(const TripleData& data, const Elimination& e, FastDistances& out) : q_(data), e_(e), out_(out) {}
+
+  // y2 = 1 + z, y3 = 1 + w: x1 from (5.2), polished on (2.1).
+  bool add(double z, double w) {
+    if (!(z > -1) || !(w > -1)) return true;  // a depth not positive: no solution here
+    const double x1 = q_.d12 / std::sqrt(e_.u2(z));
+    Eigen::Vector3d X(x1, x1 + z * x1, x1 + w * x1);
+    if (!(newton_polish(q_, X, kPolishSteps) <= kTolerance)) return false;
+    if (!(X.minCoeff() > 0)) return true;
+    for (int i = 0; i < out_.count; ++i)
+      if ((X - out_.X[i]).cwiseAbs().maxCoeff() <= kCoincident * X.cwiseAbs().maxCoeff()) return false;
+    if (out_.count == 4) return false;
+    out_.X[out_.count++] = X;
+    return true;
+  }
+
+  // Case (ii): both roots y3 of (C2) at a y2 they share (w^2 + q13 w + q13 - k|u|^2 = 0).
+  bool add_shared_ratio(double z) {
+    std::array<double, 2> w{};
+    const int n = c2_roots(z, w);
+    for (int i = 0; i < n; ++i)
+      if (!add(z, w[i])) return false;
+    return true;
+  }
+
+  // Case (i): the root of (C2) that satisfies the first equation of (5.5), y3 (m3.u) = N; the other
+  // only when it nearly does too (near case (ii), where the polish and the coincidence test decide).
+  bool add_case_i(double z) {
+    std::array<double, 2> w{};
+    const int n = c2_roots(z, w);
+    if (n == 0) return false;  // a real root of E has a real y3 = N / (m3.u): rounding lost it
+    const double S = e_.S()[0] + e_.S()[1] * z, N = e_.N(z);
+    const auto first_equation = [&](double wi) { return std::abs((1 + wi) * S - N); };
+    if (n == 2 && first_equation(w[1]) < first_equation(w[0])) std::swap(w[0], w[1]);
+    if (!add(z, w[0])) return false;
+    if (n == 2 && first_equation(w[1]) <= 1e-6 * (std::abs(S) * std::abs(1 + w[1]) + std::abs(N))) return add(z, w[1]);
+    return true;
+  }
+
+ private:
+  int c2_roots(double z, std::array<double, 2>& w) const {
+    return poly::quadratic_roots(1.0, q_.q13, q_.q13 - e_.k * e_.u2(z), w);
+  }
+
+  const TripleData& q_;
+  const Elimination& e_;
+  FastDistances& out_;
+};
+
+bool lexicographic_less(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+}
+
+}  // namespace
+
+bool fast_distances(const TripleData& q, FastDistances& out) {
+  out.count = 0;
+  // Cases (iii) and (iv): E = N^2, every root double.
+  if (std::abs(q.c13) <= kTolerance && std::abs(q.c23) <= kTolerance) return false;
+  const Elimination e(q);
+  FastCollector collector(q, e, out);
+  const poly::Quartic E = e.E();
+  if (std::abs(q.c23) > kTolerance) {
+    // Case (ii) as solve_distances decides it: N and m3.u vanish together at y2 = c13 / c23.
+    const double z_shared = -(q.q13 - q.q23) / (2 * q.c23);
+    if (z_shared > -1 && std::abs(e.N(z_shared)) <= kTolerance * e.u2(z_shared)) {
+      if (!collector.add_shared_ratio(z_shared)) return false;
+      const std::array<double, 3> rest = poly::deflate_double_root(E, z_shared);
+      std::array<double, 2> z{};
+      const int n = poly::quadratic_roots(rest[2], rest[1], rest[0], z);
+      for (int i = 0; i < n; ++i)
+        if (!collector.add_case_i(z[i])) return false;
+      return true;
+    }
+  }
+  std::array<double, 4> z{};
+  const int n = poly::ferrari_real_roots(E, z);
+  if (n < 0) return false;
+  for (int i = 0; i < n; ++i)
+    if (!collector.add_case_i(z[i])) return false;
+  return true;
+}
+
+}  // namespace pnpkit::p3p
+
+namespace pnpkit {
+
+Status p3p_poses(const std::array<Vec3, 3>& M, const std::array<Vec3, 3>& m, P3PPoses& poses) noexcept {
+  using p3p::kTolerance;
+  poses.count = 0;
+  for (int i = 0; i < 3; ++i)
+    if (!M[i].allFinite() || !m[i].allFinite()) return Status::not_finite;
+  std::array<Vec3, 3> b;
+  for (int i = 0; i < 3; ++i) {
+    const double length = m[i].norm();
+    if (!(length > 0)) return Status::invalid_input;
+    b[i] = m[i] / length;
+  }
+  // The checks of classify() and solve(), squared where that saves a root.
+  const double d12 = (M[1] - M[0]).norm(), d13 = (M[2] - M[0]).norm(), d23 = (M[2] - M[1]).norm();
+  const double longest = std::max({d12, d13, d23});
+  if (std::min({d12, d13, d23}) <= kTolerance * longest) return Status::coincident_points;
+  const double tol2 = kTolerance * kTolerance;
+  if (b[0].cross(b[1]).squaredNorm() <= tol2 || b[0].cross(b[2]).squaredNorm() <= tol2 ||
+      b[1].cross(b[2]).squaredNorm() <= tol2)
+    return Status::coincident_rays;
+  if ((M[1] - M[0]).cross(M[2] - M[0]).norm() <= kTolerance * longest * longest)
+    return Status::degenerate_configuration;  // collinear (geometry::collinearity): Theorem 6's family
+  Mat3 object_frame;
+  if (!geometry::triangle_frame(M[0], M[1], M[2], object_frame)) return Status::degenerate_configuration;
+
+  const p3p::TripleData q = p3p::triple_from_bearings(b, d12, d13, d23);
+  p3p::FastDistances X;
+  if (!p3p::fast_distances(q, X)) {
+    const p3p::DistanceSolutions exact = p3p::solve_distances(q, kTolerance);
+    X.count = exact.count;
+    std::copy(exact.X.begin(), exact.X.begin() + exact.count, X.X.begin());
+  }
+  // solve()'s order: by X1, then X2, then X3 (insertion sort: at most 4).
+  for (int i = 1; i < X.count; ++i)
+    for (int j = i; j > 0 && p3p::lexicographic_less(X.X[j], X.X[j - 1]); --j) std::swap(X.X[j], X.X[j - 1]);
+  for (int i = 0; i < X.count; ++i) {
+    const Eigen::Vector3d& x = X.X[i];
+    if (geometry::triangle_motion(object_frame, M[0], x[0] * b[0], x[1] * b[1], x[2] * b[2], poses.R[poses.count],
+                                  poses.t[poses.count]))
+      ++poses.count;
+  }
+  return Status::ok;
+}
+
+}  // namespace pnpkit

@@ -1,0 +1,43 @@
+// The fast P3P: the Def 2 poses of one problem, with no classification and no heap allocation.
+//
+// The maths is Section 5.1's, as in p3p_depth_ratio.hpp: the depth-ratio quartic E in the shifted
+// unknown z = y2 - 1 (built there from q_ij = |b_i - b_j|^2 so that small, distant triangles keep
+// their digits), y3 from the quadratic (C2), each candidate polished by Newton's method on (2.1),
+// the pose by (3.5) (the triangle frames of Fig. 1: no SVD).
+//
+// Why Ferrari: a quartic from a companion-matrix eigensolver (what solve_distances uses, being
+// backward stable in every case) costs some microseconds; Ferrari's closed form through the
+// resolvent cubic costs a cbrt or an acos/cos and four square roots. Its weaknesses are known and
+// local: it loses digits near a double root, near a vanishing leading coefficient, and where the
+// resolvent root is near 0. Those are detected cheaply (ferrari_real_roots returns -1), and every
+// root is polished by Newton on E and then on (2.1), which restores full accuracy to what the
+// closed form only has to bring into Newton's basin.
+//
+// Where the fast route cannot vouch for its answer it hands the whole problem to the exact
+// solver (solve_distances): cases (iii) and (iv), a distrusted closed form, a polish that does not
+// converge in 3 steps, or two solutions that coincide to 1e-7 (near the danger cylinder). Case (ii)
+// (two solutions sharing y2, every Theorem 3 configuration) stays on the fast route: the double
+// root is known in closed form, y2 = c13 / c23, and is divided out as solve_distances does.
+//
+// Assumptions, checked by p3p_poses() before any work: finite input, nonzero bearings, distinct and
+// non-collinear points, distinct and non-antipodal rays.
+#ifndef PNPKIT_P3P_POSES_HPP
+#define PNPKIT_P3P_POSES_HPP
+
+#include <array>
+
+#include "polish_depths.hpp"
+
+namespace pnpkit::p3p {
+
+struct FastDistances {
+  int count = 0;
+  std::array<Eigen::Vector3d, 4> X;  // distances along the rays
+};
+
+// Every positive solution of (2.1) by the fast route; false where it defers to solve_distances.
+bool fast_distances(const TripleData& data, FastDistances& out);
+
+}  // namespace pnpkit::p3p
+
+#endif
