@@ -59,8 +59,9 @@ export interface Configuration {
   triple?: [number, number, number];
 }
 
-export interface DistanceSolution {
-  distances: number[];
+/** The fields every exact solution carries after its unknowns. */
+export interface RatiosAndCase {
+  /** Depth ratios x2/x1 and x3/x1. */
   y2: number;
   y3: number;
   residual: number;
@@ -68,7 +69,11 @@ export interface DistanceSolution {
   case_meaning: string;
 }
 
-export interface PoseSolution {
+export interface DistanceSolution extends RatiosAndCase {
+  distances: number[];
+}
+
+export interface PoseSolution extends RatiosAndCase {
   R: Mat3;
   t: Vec3;
   center: Vec3;
@@ -78,11 +83,6 @@ export interface PoseSolution {
   mirror_of?: number | null;
   depths: number[];
   distances: number[];
-  y2: number;
-  y3: number;
-  residual: number;
-  case: CaseName;
-  case_meaning: string;
 }
 
 /** Theorem 6: the optical centres of a collinear problem fill this circle. */
