@@ -37,16 +37,24 @@ AtlasGrid grid_over(const std::array<Vec3, 3>& M, const Vec3& origin, const Vec3
 
 }  // namespace
 
+// The Def 2 count a full solve finds for a camera at O; -1 when it refuses.
+int solved_count(const std::array<Vec3, 3>& M, const Vec3& O) {
+  const Outcome<Result> solved = solve(camera_at(M, O));
+  return solved.ok() ? solved.value.rotation.count() : -1;
+}
+
 TEST_CASE("atlas: every cell counts what a full solve finds there", "[atlas]") {
   Rng rng("atlas: every cell counts what a full solve finds there");
-  for (int trial = 0; trial < 6; ++trial) {
+  int compared = 0, on_boundary = 0;
+  // Enough cells across the danger cylinder to catch the fast route counting otherwise.
+  for (int trial = 0; trial < 10; ++trial) {
     const std::array<Vec3, 3> M = random_triangle(rng, trial % 2 == 0);
     const Vec3 n = unit_normal(M), c = circumcentre(M);
     const double r = (M[0] - c).norm();
     // A plane slanted to the triangle, above it, crossing the danger cylinder.
     const Vec3 u = (M[1] - M[0]).normalized(), v = n.cross(u) + 0.3 * n;
     const Vec3 origin = c + rng.uniform(0.5, 2.0) * r * n - 1.5 * r * (u + v);
-    const int side = 20;
+    const int side = 30;
     const AtlasGrid g = grid_over(M, origin, 3 * r * u / side, 3 * r * v / side, side, side + 3);
     const std::vector<std::uint8_t> counts = require_ok(solution_count_atlas(g));
     REQUIRE(counts.size() == static_cast<size_t>(side * (side + 3)));
@@ -54,17 +62,29 @@ TEST_CASE("atlas: every cell counts what a full solve finds there", "[atlas]") {
     for (int j = 0; j < g.rows; ++j)
       for (int i = 0; i < g.columns; ++i) {
         const Vec3 O = origin + i * g.step_u + j * g.step_v;
-        const Outcome<Result> solved = solve(camera_at(M, O));
-        const int expected = solved.ok() ? solved.value.rotation.count() : -1;
+        const int expected = solved_count(M, O);
+        // Within rounding of a boundary (two solutions merging on the danger cylinder) either count
+        // is right: such cells are those whose count changes when O moves by 1e-5 r.
+        bool stable = true;
+        for (int k = 0; k < 3 && stable; ++k)
+          for (double sign : {-1.0, 1.0}) stable = stable && solved_count(M, O + sign * 1e-5 * r * Vec3::Unit(k)) == expected;
+        if (!stable) {
+          ++on_boundary;
+          continue;
+        }
+        ++compared;
         const int got = counts[j * g.columns + i];
         if (got != expected) {
           ++disagreements;
-          UNSCOPED_INFO("trial " << trial << " cell (" << i << ", " << j << ") O = " << describe(O) << ": atlas " << got
+          UNSCOPED_INFO("trial " << trial << " triangle " << describe(M[0]) << " " << describe(M[1]) << " " << describe(M[2])
+                                 << " cell (" << i << ", " << j << ") O = " << describe(O) << ": atlas " << got
                                  << ", solve " << expected);
         }
       }
     CHECK(disagreements == 0);
   }
+  INFO(compared << " cells compared, " << on_boundary << " within 1e-5 r of a boundary");
+  CHECK(on_boundary * 50 < compared);
 }
 
 TEST_CASE("atlas: Theorem 3's centre over the orthocentre shows 4 solutions", "[atlas]") {

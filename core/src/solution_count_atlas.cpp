@@ -6,7 +6,8 @@
 // For a centre O the rays are the unit bearings b_i = (M_i - O) / |M_i - O|, and the count is the
 // number of positive solutions of (2.1) that the depth-ratio solver of Section 5.1 finds: the
 // Def 1 count, which is the Def 2 count because three non-collinear points give each positive
-// distance triple exactly one rotation (3.5). No pose is built, and nothing is allocated per cell.
+// distance triple exactly one rotation (3.5). The fast route of p3p_poses.hpp counts, handing
+// what it cannot vouch for to the exact one. No pose is built, and nothing is allocated per cell.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -15,6 +16,7 @@
 
 #include "geometry.hpp"
 #include "p3p_depth_ratio.hpp"
+#include "p3p_poses.hpp"
 #include "pnpkit/pnpkit.hpp"
 
 namespace pnpkit {
@@ -49,6 +51,8 @@ Outcome<std::vector<std::uint8_t>> solution_count_atlas(const AtlasGrid& grid) {
   const double size = std::max({d12, d13, d23});
   const Vec3 normal = (M[1] - M[0]).cross(M[2] - M[0]).normalized();
 
+  // The fast route decides its equalities at the default tolerance; any other goes the exact way.
+  const bool fast_route = grid.tolerance == Options{}.tolerance;
   std::vector<std::uint8_t> counts(static_cast<size_t>(grid.columns) * static_cast<size_t>(grid.rows));
   for (int j = 0; j < grid.rows; ++j)
     for (int i = 0; i < grid.columns; ++i) {
@@ -58,7 +62,11 @@ Outcome<std::vector<std::uint8_t>> solution_count_atlas(const AtlasGrid& grid) {
       if (std::abs(normal.dot(O - M[0])) <= kPlaneTolerance * size) continue;
       // Off the plane, O is off every control point too.
       const std::array<Vec3, 3> b{(M[0] - O).normalized(), (M[1] - O).normalized(), (M[2] - O).normalized()};
-      count = static_cast<std::uint8_t>(p3p::solve_distances(p3p::triple_from_bearings(b, d12, d13, d23), grid.tolerance).count);
+      const p3p::TripleData triple = p3p::triple_from_bearings(b, d12, d13, d23);
+      p3p::FastDistances fast;
+      count = static_cast<std::uint8_t>(fast_route && p3p::fast_distances(triple, fast)
+                                            ? fast.count
+                                            : p3p::solve_distances(triple, grid.tolerance).count);
     }
   return Counts{std::move(counts), {}};
 }
