@@ -63,16 +63,24 @@ struct Elimination {
     return (n[2] * z + n[1]) * z + n[0];
   }
 
+  // D = N - m3.u, whose constant and linear terms are small: c12 - c23 = (q23 - q12) / 2.
+  std::array<double, 3> D_coefficients() const {
+    return {A * q.q12 - q.q12 / 2 - (q.q13 - q.q23) / 2, A * q.q12 + (q.q23 - q.q12) / 2, A};
+  }
+
+  // The products written out, in poly::multiply's order of summation (so the same bits) but
+  // without its additions of zero products: this runs once per fast solve.
   poly::Quartic E() const {
-    // D = N - m3.u, whose constant and linear terms are small: c12 - c23 = (q23 - q12) / 2.
-    const std::array<double, 3> D{A * q.q12 - q.q12 / 2 - (q.q13 - q.q23) / 2, A * q.q12 + (q.q23 - q.q12) / 2, A};
-    const std::array<double, 3> S2 = poly::multiply(S(), S());
-    const poly::Quartic DD = poly::multiply(D, D);
-    const poly::Quartic NS = poly::multiply(N_coefficients(), std::array<double, 3>{S()[0], S()[1], 0.0});
-    const poly::Quartic US2 = poly::multiply(U(), S2);
-    poly::Quartic E{};
-    for (int i = 0; i < 5; ++i) E[i] = DD[i] + q.q13 * NS[i] - k * US2[i];
-    return E;
+    const std::array<double, 3> D = D_coefficients(), n = N_coefficients(), u = U();
+    const std::array<double, 2> s = S();
+    const double S0 = s[0] * s[0], S1 = s[0] * s[1] + s[1] * s[0], S2 = s[1] * s[1];  // (m3.u)^2
+    const double DD[5] = {D[0] * D[0], D[0] * D[1] + D[1] * D[0], D[0] * D[2] + D[1] * D[1] + D[2] * D[0],
+                          D[1] * D[2] + D[2] * D[1], D[2] * D[2]};
+    const double NS[4] = {n[0] * s[0], n[0] * s[1] + n[1] * s[0], n[1] * s[1] + n[2] * s[0], n[2] * s[1]};
+    const double US2[5] = {u[0] * S0, u[0] * S1 + u[1] * S0, u[0] * S2 + u[1] * S1 + u[2] * S0, u[1] * S2 + u[2] * S1,
+                           u[2] * S2};
+    return {DD[0] + q.q13 * NS[0] - k * US2[0], DD[1] + q.q13 * NS[1] - k * US2[1], DD[2] + q.q13 * NS[2] - k * US2[2],
+            DD[3] + q.q13 * NS[3] - k * US2[3], DD[4] - k * US2[4]};
   }
 };
 

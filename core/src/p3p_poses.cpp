@@ -17,6 +17,9 @@ const double kTolerance = Options{}.tolerance;
 constexpr int kPolishSteps = 3;
 // Two solutions closer than this (relative) are near a double one: solve_distances decides.
 constexpr double kCoincident = 1e-7;
+// (m3.u)^2 / |u|^2 above this: the angle between ray 3 and u is at least 6 degrees from 90, well
+// away from (C1)'s 0/0 at case (ii); what digits the quotient loses, the polish on (2.1) restores.
+constexpr double kFarFromCaseII = 1e-2;
 
 // Gathers the candidates of one problem; every add returns false when the fast route should give
 // the problem up.
@@ -47,13 +50,25 @@ class FastCollector {
     return true;
   }
 
-  // Case (i): the root of (C2) that satisfies the first equation of (5.5), y3 (m3.u) = N; the other
-  // only when it nearly does too (near case (ii), where the polish and the coincidence test decide).
+  // Case (i): the root of (C2) that satisfies the first equation of (5.5), y3 (m3.u) = N ((C1)); the
+  // other only when it nearly does too (near case (ii), where the polish and the coincidence test
+  // decide).
   bool add_case_i(double z) {
+    const double S = e_.S()[0] + e_.S()[1] * z;
+    if (S * S >= kFarFromCaseII * e_.u2(z)) {
+      // Far from case (ii), (C1) is well conditioned and costs no square root: y3 - 1 = D / (m3.u),
+      // with D = N - m3.u from its cancellation-free coefficients. The other root of (C2) (their
+      // sum is -q13) only when it nearly satisfies (C1) too, as below.
+      const auto d = e_.D_coefficients();
+      const double w0 = ((d[2] * z + d[1]) * z + d[0]) / S, w1 = -q_.q13 - w0;
+      if (!add(z, w0)) return false;
+      if (std::abs((w1 - w0) * S) <= 1e-6 * (std::abs(S) * std::abs(1 + w1) + std::abs(e_.N(z)))) return add(z, w1);
+      return true;
+    }
     std::array<double, 2> w{};
     const int n = c2_roots(z, w);
     if (n == 0) return false;  // a real root of E has a real y3 = N / (m3.u): rounding lost it
-    const double S = e_.S()[0] + e_.S()[1] * z, N = e_.N(z);
+    const double N = e_.N(z);
     const auto first_equation = [&](double wi) { return std::abs((1 + wi) * S - N); };
     if (n == 2 && first_equation(w[1]) < first_equation(w[0])) std::swap(w[0], w[1]);
     if (!add(z, w[0])) return false;

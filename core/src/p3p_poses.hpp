@@ -2,16 +2,16 @@
 //
 // The maths is Section 5.1's, as in p3p_depth_ratio.hpp: the depth-ratio quartic E in the shifted
 // unknown z = y2 - 1 (built there from q_ij = |b_i - b_j|^2 so that small, distant triangles keep
-// their digits), y3 from the quadratic (C2), each candidate polished by Newton's method on (2.1),
-// the pose by (3.5) (the triangle frames of Fig. 1: no SVD).
+// their digits), y3 from (C1), or near case (ii) from the quadratic (C2), each candidate polished
+// by Newton's method on (2.1), the pose by (3.5) (the triangle frames of Fig. 1: no SVD).
 //
 // Why Ferrari: a quartic from a companion-matrix eigensolver (what solve_distances uses, being
 // backward stable in every case) costs some microseconds; Ferrari's closed form through the
 // resolvent cubic costs a cbrt or an acos/cos and four square roots. Its weaknesses are known and
 // local: it loses digits near a double root, near a vanishing leading coefficient, and where the
 // resolvent root is near 0. Those are detected cheaply (ferrari_real_roots returns -1), and every
-// root is polished by Newton on E and then on (2.1), which restores full accuracy to what the
-// closed form only has to bring into Newton's basin.
+// root is polished by Newton on (2.1), which restores full accuracy to what the closed form only
+// has to bring into Newton's basin.
 //
 // Where the fast route cannot vouch for its answer it hands the whole problem to the exact
 // solver (solve_distances): cases (iii) and (iv), a distrusted closed form, a polish that does not

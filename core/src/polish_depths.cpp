@@ -91,10 +91,30 @@ Polished polish_distances(const TripleData& q, Eigen::Vector3d X, int max_iterat
   return best;
 }
 
+namespace {
+
+// newton_step for the fast path. J = [a1 a2 0; b1 0 b3; 0 c2 c3] (f_ij depends on X_i and X_j only),
+// and Cramer's rule on that pattern is a few products where the general 3x3 inverse is several
+// times more; its error is of the same order, kappa eps, which the next step corrects.
+bool sparse_newton_step(const TripleData& q, const Eigen::Vector3d& X, Eigen::Vector3d& step) {
+  const double x1 = X[0], x2 = X[1], x3 = X[2];
+  const double a1 = 2 * (x1 - x2) + q.q12 * x2, a2 = 2 * (x2 - x1) + q.q12 * x1;
+  const double b1 = 2 * (x1 - x3) + q.q13 * x3, b3 = 2 * (x3 - x1) + q.q13 * x1;
+  const double c2 = 2 * (x2 - x3) + q.q23 * x3, c3 = 2 * (x3 - x2) + q.q23 * x2;
+  const double det = -(a1 * b3 * c2 + a2 * b1 * c3);
+  if (det == 0) return false;
+  const double f0 = f(x1, x2, q.q12, q.d12), f1 = f(x1, x3, q.q13, q.d13), f2 = f(x2, x3, q.q23, q.d23);
+  step = Eigen::Vector3d(-b3 * c2 * f0 - a2 * c3 * f1 + a2 * b3 * f2, -b1 * c3 * f0 + a1 * c3 * f1 - a1 * b3 * f2,
+                         b1 * c2 * f0 - a1 * c2 * f1 - a2 * b1 * f2) / det;
+  return step.allFinite();
+}
+
+}  // namespace
+
 double newton_polish(const TripleData& q, Eigen::Vector3d& X, int max_steps) {
   for (int it = 0; it < max_steps; ++it) {
     Eigen::Vector3d step;
-    if (!newton_step(q, X, step)) break;
+    if (!sparse_newton_step(q, X, step)) break;
     X -= step;
     if (step.cwiseAbs().maxCoeff() <= 1e-10 * X.cwiseAbs().maxCoeff()) break;
   }

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 
 namespace pnpkit::poly {
@@ -52,13 +54,17 @@ double derivative(const Quartic& c, double y) {
 }
 
 // Newton's method on the polynomial c itself from y; a step is kept only when it lowers |c(y)|.
+// Each accepted step's c(next) is the next step's c(y): one evaluation per step, not two.
 void polish_root(const Quartic& c, double& y, int iterations) {
+  double f = evaluate(c, y);
   for (int it = 0; it < iterations; ++it) {
-    const double f = evaluate(c, y), df = derivative(c, y);
+    const double df = derivative(c, y);
     if (df == 0) break;
     const double next = y - f / df;
-    if (!std::isfinite(next) || std::abs(evaluate(c, next)) >= std::abs(f)) break;
+    const double f_next = evaluate(c, next);
+    if (!std::isfinite(next) || std::abs(f_next) >= std::abs(f)) break;
     y = next;
+    f = f_next;
   }
 }
 }  // namespace
@@ -132,6 +138,21 @@ int root_candidates(const Quartic& c, std::array<double, 4>& roots) {
 
 namespace {
 
+// The cube root by Newton's method from the exponent divided by 3 (a few percent off, so 4 steps reach
+// rounding level): several times fewer instructions than libm's cbrt, and still only IEEE basic
+// operations, so native and wasm agree. Zero, non-finite and extreme magnitudes go to std::cbrt.
+double cube_root(double x) {
+  const double a = std::abs(x);
+  if (!(a > 1e-300 && a < 1e300)) return std::cbrt(x);
+  std::uint64_t bits;
+  std::memcpy(&bits, &a, sizeof bits);
+  bits = bits / 3 + 0x2A9F7893782DA1CEULL;
+  double y;
+  std::memcpy(&y, &bits, sizeof y);
+  for (int i = 0; i < 4; ++i) y = (2 * y + a / (y * y)) / 3;
+  return std::copysign(y, x);
+}
+
 // The largest real root of m^3 + a m^2 + b m + c, by Cardano's formula (one real root) or the
 // trigonometric form (three), then polished.
 double largest_cubic_root(double a, double b, double c) {
@@ -140,14 +161,14 @@ double largest_cubic_root(double a, double b, double c) {
   double t;
   if (disc >= 0) {
     // u^3 = -Q/2 - sign(Q) sqrt(disc) has no cancellation; t = u - P / (3u).
-    const double u = std::cbrt(-Q / 2 - std::copysign(std::sqrt(disc), Q));
+    const double u = cube_root(-Q / 2 - std::copysign(std::sqrt(disc), Q));
     t = u == 0 ? 0 : u - P / (3 * u);
   } else {
     const double r = std::sqrt(-P / 3);
     t = 2 * r * std::cos(std::acos(std::clamp(-Q / (2 * r * r * r), -1.0, 1.0)) / 3);
   }
   double m = t - a / 3;
-  polish_root({c, b, a, 1, 0}, m, 2);
+  polish_root({c, b, a, 1, 0}, m, 1);
   return m;
 }
 
@@ -176,7 +197,8 @@ int ferrari_real_roots(const Quartic& c, std::array<double, 4>& roots) {
     roots[count++] = k - s;
     roots[count++] = C / k - s;
   }
-  for (int i = 0; i < count; ++i) polish_root(c, roots[i], 2);
+  // No Newton on c here: the caller's Newton on (2.1) takes as few steps from these roots as from
+  // polished ones (measured), so polishing them would be paid twice.
   return count;
 }
 

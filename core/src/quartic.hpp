@@ -21,8 +21,8 @@ using Quartic = std::array<double, 5>;
 int root_candidates(const Quartic& c, std::array<double, 4>& roots);
 
 // The fast path's quartic solver: the real roots of c (c[4] != 0) in closed form, by Ferrari's
-// method through the largest root of the resolvent cubic, each root then polished by Newton's method
-// on c. Returns the count (0..4), or -1 where the closed form cannot be trusted and the caller must
+// method through the largest root of the resolvent cubic, unpolished (the fast path polishes on (2.1)
+// instead). Returns the count (0..4), or -1 where the closed form cannot be trusted and the caller must
 // use root_candidates: a leading coefficient that vanishes relative to the others, a resolvent root
 // at or near 0 (where the factors are 0/0), a factor with a near-zero discriminant (a near-double
 // root, which rounding may have turned complex), or anything not finite.
