@@ -1001,6 +1001,16 @@ static void prepare_big(big_result* b) {
   bind(&b->result.least_squares, b->ls, b->ls_depths, b->ls_distances);
 }
 
+/* pnp_solve into fresh buffers; checks PNP_OK and prints the message when it is not. */
+static int solve_big(const pnp_problem_t* p, big_result* b) {
+  pnp_status_t st;
+  prepare_big(b);
+  st = pnp_solve(p, NULL, &b->result);
+  CHECK_STATUS(st, PNP_OK);
+  if (st != PNP_OK) fprintf(stderr, "    message: %s\n", b->result.message);
+  return st == PNP_OK;
+}
+
 /* A problem of n points seen by the camera (R, t): normalized image points, or pixels through K. */
 typedef struct pnp_sample {
   size_t n;
@@ -1203,7 +1213,6 @@ static void check_coplanar(void) {
   const double na = norm3(axis);
   pnp_sample s;
   pnp_problem_t p;
-  pnp_status_t st;
   size_t k;
   int plus = -1, minus = -1;
 
@@ -1212,13 +1221,7 @@ static void check_coplanar(void) {
   axis_angle(axis, 0.4, R);
   make_sample(&s, 6, M, R, t, PNP_IMAGE_NORMALIZED);
   p = sample_problem(&s);
-  prepare_big(&b);
-  st = pnp_solve(&p, NULL, &b.result);
-  CHECK_STATUS(st, PNP_OK);
-  if (st != PNP_OK) {
-    fprintf(stderr, "    message: %s\n", b.result.message);
-    return;
-  }
+  if (!solve_big(&p, &b)) return;
   CHECK(b.result.configuration.points == PNP_POINTS_COPLANAR, "points %d, want PNP_POINTS_COPLANAR",
         (int)b.result.configuration.points);
   CHECK(b.result.rotation.count == 1, "rotation count %zu", b.result.rotation.count);
@@ -1270,13 +1273,7 @@ static void check_collinear_family(void) {
   axis_angle(axis, 0.3, R);
   make_sample(&s, 5, M, R, t, PNP_IMAGE_NORMALIZED);
   p = sample_problem(&s);
-  prepare_big(&b);
-  st = pnp_solve(&p, NULL, &b.result);
-  CHECK_STATUS(st, PNP_OK);
-  if (st != PNP_OK) {
-    fprintf(stderr, "    message: %s\n", b.result.message);
-    return;
-  }
+  if (!solve_big(&p, &b)) return;
   CHECK(b.result.configuration.points == PNP_POINTS_COLLINEAR, "points %d", (int)b.result.configuration.points);
   CHECK(b.result.family.present == 1, "family present %d", b.result.family.present);
   CHECK(b.result.distance.count == 1, "distance count %zu", b.result.distance.count);
@@ -1460,13 +1457,7 @@ static void check_mirror_pair(const fixture* f) {
   p.object_points = M;
   p.image_kind = PNP_IMAGE_NORMALIZED;
   p.image_points = img;
-  prepare_big(&b);
-  st = pnp_solve(&p, NULL, &b.result);
-  CHECK_STATUS(st, PNP_OK);
-  if (st != PNP_OK) {
-    fprintf(stderr, "    message: %s\n", b.result.message);
-    return;
-  }
+  if (!solve_big(&p, &b)) return;
   CHECK(b.result.mirror_pair.present == 1, "mirror_pair present %d", b.result.mirror_pair.present);
   CHECK(b.result.mirror_pair.only_solutions == 1, "only_solutions %d", b.result.mirror_pair.only_solutions);
   CHECK(b.result.orthogonal.count == 2, "orthogonal count %zu", b.result.orthogonal.count);
