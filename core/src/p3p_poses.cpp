@@ -1,9 +1,10 @@
 #include "p3p_poses.hpp"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 
-#include "geometry.hpp"
 #include "p3p_depth_ratio.hpp"
 #include "pnpkit/pnpkit.hpp"
 
@@ -32,7 +33,7 @@ class FastCollector {
     if (!(z > -1) || !(w > -1)) return true;  // a depth not positive: no solution here
     const double x1 = q_.d12 / std::sqrt(e_.u2(z));
     Eigen::Vector3d X(x1, x1 + z * x1, x1 + w * x1);
-    if (!(newton_polish(q_, X, kPolishSteps) <= kTolerance)) return false;
+    if (!newton_polish(q_, X, kPolishSteps, kTolerance)) return false;
     if (!(X.minCoeff() > 0)) return true;
     for (int i = 0; i < out_.count; ++i)
       if ((X - out_.X[i]).cwiseAbs().maxCoeff() <= kCoincident * X.cwiseAbs().maxCoeff()) return false;
@@ -124,6 +125,47 @@ bool fast_distances(const TripleData& q, FastDistances& out) {
 
 namespace pnpkit {
 
+namespace {
+
+// (3.5) with the normalizations moved to the object side. With orthonormal frames [e1 e2 e3] built
+// from the vectors a = M2 - M1, c = M3 - M1 (Fig. 1), R = F_camera F_object^T is also
+//     R = sum_k P_k O_k^T / |O_k|^2,  O = (a, c_perp, a x c),
+// with P_k the camera triangle's same vectors: the triangles are congruent, so |P_k| = |O_k|.
+// Precomputing G = diag(1 / |O_k|^2) O^T once per problem leaves each pose 3 products and a 3x3
+// multiply: no square root and no division, which is where Gram-Schmidt per pose spent its time.
+struct ObjectFrame {
+  Vec3 m1;
+  Mat3 G;
+  double inverse_d12_squared;
+
+  // false when the triangle is collinear to rounding (the frame would be noise).
+  bool set(const std::array<Vec3, 3>& M, const Vec3& a, const Vec3& c) {
+    const double a2 = a.squaredNorm();
+    inverse_d12_squared = 1 / a2;
+    const Vec3 c_perp = c - (a.dot(c) * inverse_d12_squared) * a, n = a.cross(c);
+    const double c_perp2 = c_perp.squaredNorm(), n2 = n.squaredNorm();
+    if (!(n2 > 0) || !std::isfinite(n2)) return false;
+    m1 = M[0];
+    G.row(0) = a.transpose() * inverse_d12_squared;
+    G.row(1) = c_perp.transpose() * (1 / c_perp2);
+    G.row(2) = n.transpose() * (1 / n2);
+    return true;
+  }
+
+  // The pose that carries M_i to X_i b_i.
+  void motion(const std::array<Vec3, 3>& b, const Eigen::Vector3d& X, Mat3& R, Vec3& t) const {
+    const Vec3 p1 = X[0] * b[0], a = X[1] * b[1] - p1, c = X[2] * b[2] - p1;
+    Mat3 P;
+    P.col(0) = a;
+    P.col(1) = c - (a.dot(c) * inverse_d12_squared) * a;
+    P.col(2) = a.cross(c);
+    R.noalias() = P * G;
+    t = p1 - R * m1;
+  }
+};
+
+}  // namespace
+
 Status p3p_poses(const std::array<Vec3, 3>& M, const std::array<Vec3, 3>& m, P3PPoses& poses) noexcept {
   using p3p::kTolerance;
   poses.count = 0;
@@ -131,24 +173,25 @@ Status p3p_poses(const std::array<Vec3, 3>& M, const std::array<Vec3, 3>& m, P3P
     if (!M[i].allFinite() || !m[i].allFinite()) return Status::not_finite;
   std::array<Vec3, 3> b;
   for (int i = 0; i < 3; ++i) {
-    const double length = m[i].norm();
-    if (!(length > 0)) return Status::invalid_input;
-    b[i] = m[i] / length;
+    const double length2 = m[i].squaredNorm();
+    if (!(length2 > 0)) return Status::invalid_input;
+    b[i] = m[i] * (1 / std::sqrt(length2));
   }
-  // The checks of classify() and solve(), squared where that saves a root.
-  const double d12 = (M[1] - M[0]).norm(), d13 = (M[2] - M[0]).norm(), d23 = (M[2] - M[1]).norm();
-  const double longest = std::max({d12, d13, d23});
-  if (std::min({d12, d13, d23}) <= kTolerance * longest) return Status::coincident_points;
+  // The checks of classify() and solve(), squared: no square roots.
   const double tol2 = kTolerance * kTolerance;
+  const Vec3 a = M[1] - M[0], c = M[2] - M[0];
+  const double d12s = a.squaredNorm(), d13s = c.squaredNorm(), d23s = (M[2] - M[1]).squaredNorm();
+  const double longest2 = std::max({d12s, d13s, d23s});
+  if (std::min({d12s, d13s, d23s}) <= tol2 * longest2) return Status::coincident_points;
   if (b[0].cross(b[1]).squaredNorm() <= tol2 || b[0].cross(b[2]).squaredNorm() <= tol2 ||
       b[1].cross(b[2]).squaredNorm() <= tol2)
     return Status::coincident_rays;
-  if ((M[1] - M[0]).cross(M[2] - M[0]).norm() <= kTolerance * longest * longest)
+  if (a.cross(c).squaredNorm() <= tol2 * longest2 * longest2)
     return Status::degenerate_configuration;  // collinear (geometry::collinearity): Theorem 6's family
-  Mat3 object_frame;
-  if (!geometry::triangle_frame(M[0], M[1], M[2], object_frame)) return Status::degenerate_configuration;
+  ObjectFrame object;
+  if (!object.set(M, a, c)) return Status::degenerate_configuration;
 
-  const p3p::TripleData q = p3p::triple_from_bearings(b, d12, d13, d23);
+  const p3p::TripleData q = p3p::triple_from_bearings(b, std::sqrt(d12s), std::sqrt(d13s), std::sqrt(d23s));
   p3p::FastDistances X;
   if (!p3p::fast_distances(q, X)) {
     const p3p::DistanceSolutions exact = p3p::solve_distances(q, kTolerance);
@@ -158,12 +201,8 @@ Status p3p_poses(const std::array<Vec3, 3>& M, const std::array<Vec3, 3>& m, P3P
   // solve()'s order: by X1, then X2, then X3 (insertion sort: at most 4).
   for (int i = 1; i < X.count; ++i)
     for (int j = i; j > 0 && p3p::lexicographic_less(X.X[j], X.X[j - 1]); --j) std::swap(X.X[j], X.X[j - 1]);
-  for (int i = 0; i < X.count; ++i) {
-    const Eigen::Vector3d& x = X.X[i];
-    if (geometry::triangle_motion(object_frame, M[0], x[0] * b[0], x[1] * b[1], x[2] * b[2], poses.R[poses.count],
-                                  poses.t[poses.count]))
-      ++poses.count;
-  }
+  for (int i = 0; i < X.count; ++i) object.motion(b, X.X[i], poses.R[i], poses.t[i]);
+  poses.count = X.count;
   return Status::ok;
 }
 

@@ -104,21 +104,25 @@ bool sparse_newton_step(const TripleData& q, const Eigen::Vector3d& X, Eigen::Ve
   const double det = -(a1 * b3 * c2 + a2 * b1 * c3);
   if (det == 0) return false;
   const double f0 = f(x1, x2, q.q12, q.d12), f1 = f(x1, x3, q.q13, q.d13), f2 = f(x2, x3, q.q23, q.d23);
+  const double inverse_det = 1 / det;  // one division, not three
   step = Eigen::Vector3d(-b3 * c2 * f0 - a2 * c3 * f1 + a2 * b3 * f2, -b1 * c3 * f0 + a1 * c3 * f1 - a1 * b3 * f2,
-                         b1 * c2 * f0 - a1 * c2 * f1 - a2 * b1 * f2) / det;
+                         b1 * c2 * f0 - a1 * c2 * f1 - a2 * b1 * f2) * inverse_det;
   return step.allFinite();
 }
 
 }  // namespace
 
-double newton_polish(const TripleData& q, Eigen::Vector3d& X, int max_steps) {
+bool newton_polish(const TripleData& q, Eigen::Vector3d& X, int max_steps, double tolerance) {
   for (int it = 0; it < max_steps; ++it) {
     Eigen::Vector3d step;
     if (!sparse_newton_step(q, X, step)) break;
     X -= step;
     if (step.cwiseAbs().maxCoeff() <= 1e-10 * X.cwiseAbs().maxCoeff()) break;
   }
-  return relative_residual(q, X);
+  // relative_residual(q, X) <= tolerance, without its three divisions.
+  const Eigen::Vector3d r = equations(q, X);
+  return std::abs(r[0]) <= tolerance * (q.d12 * q.d12) && std::abs(r[1]) <= tolerance * (q.d13 * q.d13) &&
+         std::abs(r[2]) <= tolerance * (q.d23 * q.d23);
 }
 
 }  // namespace pnpkit::p3p

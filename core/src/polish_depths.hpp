@@ -49,8 +49,9 @@ Polished polish_distances(const TripleData& data, Eigen::Vector3d X, int max_ite
 
 // The fast path's polish: at most max_steps Newton steps on X in place, stopping after a step below
 // 1e-10 |X| (quadratic convergence leaves rounding-level error after it), without
-// polish_distances' best-iterate bookkeeping and error estimate. Returns the final relative_residual.
-double newton_polish(const TripleData& data, Eigen::Vector3d& X, int max_steps);
+// polish_distances' best-iterate bookkeeping and error estimate. True when the final X has a
+// relative_residual within tolerance (NaN is not).
+bool newton_polish(const TripleData& data, Eigen::Vector3d& X, int max_steps, double tolerance);
 
 }  // namespace pnpkit::p3p
 
