@@ -161,18 +161,21 @@ double cube_root(double x) {
 // The largest real root of m^3 + a m^2 + b m + c, by Cardano's formula (one real root) or the
 // trigonometric form (three), then polished.
 double largest_cubic_root(double a, double b, double c) {
-  const double P = b - a * a / 3, Q = (2 * a * a / 27 - b / 3) * a + c;
-  const double disc = Q * Q / 4 + P * P * P / 27;
+  // Products with 1/3 and 1/27, not divisions: the compiler may not turn one into the other, and
+  // these sit on the fast P3P's critical path.
+  constexpr double kThird = 1.0 / 3, kTwentySeventh = 1.0 / 27;
+  const double P = b - a * a * kThird, Q = (2 * a * a * kTwentySeventh - b * kThird) * a + c;
+  const double disc = Q * Q / 4 + P * P * P * kTwentySeventh;
   double t;
   if (disc >= 0) {
     // u^3 = -Q/2 - sign(Q) sqrt(disc) has no cancellation; t = u - P / (3u).
     const double u = cube_root(-Q / 2 - std::copysign(std::sqrt(disc), Q));
     t = u == 0 ? 0 : u - P / (3 * u);
   } else {
-    const double r = std::sqrt(-P / 3);
-    t = 2 * r * std::cos(std::acos(std::clamp(-Q / (2 * r * r * r), -1.0, 1.0)) / 3);
+    const double r = std::sqrt(-P * kThird);
+    t = 2 * r * std::cos(std::acos(std::clamp(-Q / (2 * r * r * r), -1.0, 1.0)) * kThird);
   }
-  double m = t - a / 3;
+  double m = t - a * kThird;
   polish_root({c, b, a, 1, 0}, m, 1);
   return m;
 }
@@ -192,7 +195,8 @@ int ferrari_real_roots(const Quartic& c, std::array<double, 4>& roots) {
   // m^3 + p m^2 + (p^2/4 - r) m - q^2/8 = 0, whose largest root is positive when q != 0.
   const double m = largest_cubic_root(p, p * p / 4 - r, -q * q / 8);
   if (!(m > 1e-8 * (std::abs(p) + std::sqrt(std::abs(r)))) || !std::isfinite(m)) return -1;
-  const double w = std::sqrt(2 * m), h = q / (2 * w);
+  // h = q / (2w) as q w / (4m): its division runs beside the square root, not after it.
+  const double w = std::sqrt(2 * m), h = q * w * (1 / (4 * m));
   int count = 0;
   for (const double sign : {1.0, -1.0}) {
     // x^2 + sign w x + (p/2 + m - sign h) = 0
