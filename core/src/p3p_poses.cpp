@@ -32,7 +32,10 @@ class FastCollector {
   bool add(double z, double w) {
     if (!(z > -1) || !(w > -1)) return true;  // a depth not positive: no solution here
     const double x1 = q_.d12 / std::sqrt(e_.u2(z));
-    Eigen::Vector3d X(x1, x1 + z * x1, x1 + w * x1);
+    return add_polished(Eigen::Vector3d(x1, x1 + z * x1, x1 + w * x1));
+  }
+
+  bool add_polished(Eigen::Vector3d X) {
     if (!newton_polish(q_, X, kPolishSteps, kTolerance)) return false;
     if (!(X.minCoeff() > 0)) return true;
     for (int i = 0; i < out_.count; ++i)
@@ -56,14 +59,22 @@ class FastCollector {
   // decide).
   bool add_case_i(double z) {
     const double S = e_.S()[0] + e_.S()[1] * z;
-    if (S * S >= kFarFromCaseII * e_.u2(z)) {
-      // Far from case (ii), (C1) is well conditioned and costs no square root: y3 - 1 = D / (m3.u),
-      // with D = N - m3.u from its cancellation-free coefficients. The other root of (C2) (their
-      // sum is -q13) only when it nearly satisfies (C1) too, as below.
+    const double u2 = e_.u2(z);
+    if (S * S >= kFarFromCaseII * u2) {
+      // Far from case (ii), (C1) is well conditioned and costs no square root: y3 = N / (m3.u). With
+      // x1 = d12 / |u| (5.2), X = d12 / (|u| S) (S, y2 S, N): one division where x1 and y3 took
+      // two in a row. The other root of (C2) (in w = y3 - 1 their sum is -q13) only when it nearly
+      // satisfies (C1) too, as below; D = N - m3.u = S w0 has cancellation-free coefficients, and
+      // with it the test |(w1 - w0) S| <= 1e-6 (|S (1 + w1)| + |N|) needs no division either.
+      const double N = e_.N(z);
+      if (z > -1 && N * S > 0) {  // else a depth is not positive: no solution here
+        const double scale = q_.d12 / (std::sqrt(u2) * S);
+        if (!add_polished(Eigen::Vector3d(scale * S, scale * ((1 + z) * S), scale * N))) return false;
+      }
       const auto d = e_.D_coefficients();
-      const double w0 = ((d[2] * z + d[1]) * z + d[0]) / S, w1 = -q_.q13 - w0;
-      if (!add(z, w0)) return false;
-      if (std::abs((w1 - w0) * S) <= 1e-6 * (std::abs(S) * std::abs(1 + w1) + std::abs(e_.N(z)))) return add(z, w1);
+      const double D = (d[2] * z + d[1]) * z + d[0];
+      if (std::abs(q_.q13 * S + 2 * D) <= 1e-6 * (std::abs((1 - q_.q13) * S - D) + std::abs(N)))
+        return add(z, -q_.q13 - D / S);
       return true;
     }
     std::array<double, 2> w{};

@@ -159,7 +159,8 @@ double cube_root(double x) {
 }
 
 // The largest real root of m^3 + a m^2 + b m + c, by Cardano's formula (one real root) or the
-// trigonometric form (three), then polished.
+// trigonometric form (three). Not polished: the fast P3P's Newton steps on (2.1) took as few steps
+// without it (1.004 per root, measured over 10^5 problems) and it was a division on the critical path.
 double largest_cubic_root(double a, double b, double c) {
   // Products with 1/3 and 1/27, not divisions: the compiler may not turn one into the other, and
   // these sit on the fast P3P's critical path.
@@ -176,7 +177,6 @@ double largest_cubic_root(double a, double b, double c) {
     t = 2 * r * std::cos(std::acos(std::clamp(-Q / (2 * r * r * r), -1.0, 1.0)) * kThird);
   }
   double m = t - a * kThird;
-  polish_root({c, b, a, 1, 0}, m, 1);
   return m;
 }
 
