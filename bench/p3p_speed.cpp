@@ -70,23 +70,16 @@ struct Problems {
   }
 };
 
-// A solver's answer to one problem.
-struct Poses {
-  int count = 0;
-  std::array<Mat3, 4> R;
-  std::array<Vec3, 4> t;
-};
+// A solver's answer to one problem: p3p_poses' own output, so that the fast solver is timed as a
+// caller pays for it, with nothing copied.
+using Poses = P3PPoses;
 using Solver = std::function<void(const Problems&, std::size_t, Poses&)>;
 
 long long fast_calls = 0;
 
 void pnpkit_fast(const Problems& p, std::size_t i, Poses& out) {
-  P3PPoses poses;
   ++fast_calls;
-  p3p_poses(p.points(i), p.rays(i), poses);
-  out.count = poses.count;
-  out.R = poses.R;
-  out.t = poses.t;
+  p3p_poses(p.points(i), p.rays(i), out);
 }
 
 void pnpkit_full(const Problems& p, std::size_t i, Poses& out) {
