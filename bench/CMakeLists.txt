@@ -53,8 +53,9 @@ endif()
 # examples/p4p_five.jsonl came from `pnpkit_p4p_five_search 400 2024 examples/p4p_five.jsonl`.
 pnpkit_bench(pnpkit_p4p_five_search p4p_five_search.cpp)
 
-# The native column of wasm/bench/p3p.mjs: pnp_solve over a JSON Lines file of problems, read through
-# the JSON layer (so only where the CLI is built). Usage: pnpkit_bench_solve_file FILE [repeats].
+# The native column of wasm/bench/p3p.mjs: pnp_solve, or with --p3p pnp_p3p and pnp_p3p_batch, over
+# a JSON Lines file of problems, read through the JSON layer (so only where the CLI is built).
+# Usage: pnpkit_bench_solve_file [--p3p] FILE [repeats].
 if(TARGET pnpkit_json)
   pnpkit_bench(pnpkit_bench_solve_file solve_file_timing.cpp)
   target_link_libraries(pnpkit_bench_solve_file PRIVATE pnpkit_json)

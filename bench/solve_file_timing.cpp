@@ -1,13 +1,19 @@
-// Native time of pnp_solve over the problems of a JSON Lines file: a report, not a test. It is the
-// native column of wasm/bench/p3p.mjs, which makes the same calls through the wasm build.
+// Native time of pnp_solve, or of the fast P3P, over the problems of a JSON Lines file: a report,
+// not a test. It is the native column of wasm/bench/p3p.mjs, which makes the same calls through the
+// wasm build.
 //
 // Every problem is read through the JSON layer (cli/json_io.hpp) into C arrays first. Then each
 // is solved in turn, `repeats` times over the file, by pnp_solve with the default options into
 // buffers of PNP_MAX_SOLUTIONS solutions per set (depths and distances included), and the best
 // pass is reported. Distance problems (no object points) are refused.
+// With --p3p, every problem must be a P3P with normalized image points (u, v), taken as the rays
+// (u, v, 1), or bearings; they are gathered into pnp_p3p_batch's contiguous arrays first, then
+// timed by pnp_p3p one problem at a time and by pnp_p3p_batch on one thread, best pass of each.
 //
-// Usage: pnpkit_bench_solve_file FILE [repeats]
-// Prints one JSON line: {"problems", "repeats", "ns_per_solve", "solutions", "compiler", "build"}.
+// Usage: pnpkit_bench_solve_file [--p3p] FILE [repeats]
+// Prints one JSON line: {"problems", "repeats", "ns_per_solve", "solutions", "compiler", "build"};
+// with --p3p, {"problems", "repeats", "p3p": {"ns_per_solve", "solutions"}, "p3p_batch": {...},
+// "compiler", "build"}. "solutions" counts the rotation solutions of one pass over the file.
 #include <algorithm>
 #include <chrono>
 #include <cstddef>
@@ -65,17 +71,68 @@ struct Buffers {
   pnp_result_t result{};
 };
 
+// The fast P3P's input, as pnp_p3p_batch takes it: 9 doubles of object points and 9 of rays per
+// problem.
+struct P3PArrays {
+  std::vector<double> M, m;
+};
+
+bool gather_p3p(const std::vector<CProblem>& problems, P3PArrays& out, std::string& error) {
+  for (std::size_t i = 0; i < problems.size(); ++i) {
+    const CProblem& p = problems[i];
+    if (p.problem.n != 3 || p.problem.image_kind == PNP_IMAGE_PIXELS) {
+      error = "problem " + std::to_string(i + 1) + ": --p3p takes P3P problems with normalized image points or bearings";
+      return false;
+    }
+    out.M.insert(out.M.end(), p.object_points.begin(), p.object_points.end());
+    for (std::size_t j = 0; j < 3; ++j) {
+      if (p.problem.image_kind == PNP_IMAGE_BEARINGS) {
+        out.m.insert(out.m.end(), p.image_points.begin() + 3 * j, p.image_points.begin() + 3 * j + 3);
+      } else {
+        out.m.insert(out.m.end(), {p.image_points[2 * j], p.image_points[2 * j + 1], 1.0});
+      }
+    }
+  }
+  return true;
+}
+
+struct Timing {
+  double ns = std::numeric_limits<double>::infinity();  // per solve, in the best pass
+  std::size_t solutions = 0;                             // rotation solutions in one pass
+};
+
+// The best of `repeats` passes of pass(), which solves each of the `problems` once and returns the
+// solutions it found (printed, so that the calls cannot be optimized away).
+template <class Pass>
+Timing best_pass(std::uint64_t repeats, std::size_t problems, Pass pass) {
+  Timing best;
+  for (std::uint64_t r = 0; r < repeats; ++r) {
+    const auto start = std::chrono::steady_clock::now();
+    best.solutions = pass();
+    const std::chrono::duration<double, std::nano> elapsed = std::chrono::steady_clock::now() - start;
+    best.ns = std::min(best.ns, elapsed.count() / static_cast<double>(problems));
+  }
+  return best;
+}
+
+std::string json_fields(const Timing& t) {
+  return "\"ns_per_solve\": " + pnpkit::bench::json_number(t.ns) + ", \"solutions\": " + std::to_string(t.solutions);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  const bool p3p = argc > 1 && std::string(argv[1]) == "--p3p";
+  const int file_arg = p3p ? 2 : 1;
   std::uint64_t repeats = 5;
-  if (argc < 2 || argc > 3 || (argc == 3 && (!pnpkit::bench::parse_u64(argv[2], repeats) || repeats == 0))) {
-    std::cerr << "usage: pnpkit_bench_solve_file FILE [repeats]   (repeats: a positive integer, default 5)\n";
+  if (argc < file_arg + 1 || argc > file_arg + 2 ||
+      (argc == file_arg + 2 && (!pnpkit::bench::parse_u64(argv[file_arg + 1], repeats) || repeats == 0))) {
+    std::cerr << "usage: pnpkit_bench_solve_file [--p3p] FILE [repeats]   (repeats: a positive integer, default 5)\n";
     return 2;
   }
-  std::ifstream in(argv[1]);
+  std::ifstream in(argv[file_arg]);
   if (!in) {
-    std::cerr << "pnpkit_bench_solve_file: cannot read \"" << argv[1] << "\"\n";
+    std::cerr << "pnpkit_bench_solve_file: cannot read \"" << argv[file_arg] << "\"\n";
     return 2;
   }
   std::vector<CProblem> problems;
@@ -94,22 +151,46 @@ int main(int argc, char** argv) {
     p.problem.object_points = p.object_points.data();
     p.problem.image_points = p.image_points.data();
   }
-
-  Buffers buffers(n_max);
-  double best = std::numeric_limits<double>::infinity();
-  std::size_t solutions = 0;  // printed, so that the calls cannot be optimized away
-  for (std::uint64_t r = 0; r < repeats; ++r) {
-    solutions = 0;
-    const auto start = std::chrono::steady_clock::now();
-    for (const CProblem& p : problems) {
-      if (pnp_solve(&p.problem, nullptr, &buffers.result) == PNP_OK) solutions += buffers.result.rotation.count;
-    }
-    const std::chrono::duration<double, std::nano> elapsed = std::chrono::steady_clock::now() - start;
-    best = std::min(best, elapsed.count() / static_cast<double>(problems.size()));
+  const std::size_t count = problems.size();
+  P3PArrays a;
+  if (std::string error; p3p && !gather_p3p(problems, a, error)) {
+    std::cerr << "pnpkit_bench_solve_file: " << error << "\n";
+    return 1;
   }
-  std::cout << "{\"problems\": " << problems.size() << ", \"repeats\": " << repeats
-            << ", \"ns_per_solve\": " << pnpkit::bench::json_number(best) << ", \"solutions\": " << solutions
-            << ", \"compiler\": " << pnpkit::bench::json_string(pnpkit::bench::compiler())
+
+  std::cout << "{\"problems\": " << count << ", \"repeats\": " << repeats << ", ";
+  if (p3p) {
+    double R[36], t[12];
+    const Timing single = best_pass(repeats, count, [&] {
+      std::size_t solutions = 0;
+      for (std::size_t i = 0; i < count; ++i) {
+        std::size_t poses = 0;
+        pnp_p3p(&a.M[9 * i], &a.m[9 * i], R, t, &poses);  // a failing problem leaves poses at 0
+        solutions += poses;
+      }
+      return solutions;
+    });
+    std::vector<double> batch_R(36 * count), batch_t(12 * count);
+    std::vector<unsigned char> counts(count);
+    const Timing batch = best_pass(repeats, count, [&] {
+      pnp_p3p_batch(count, a.M.data(), a.m.data(), batch_R.data(), batch_t.data(), counts.data(), 1);
+      std::size_t solutions = 0;
+      for (unsigned char c : counts) solutions += c;
+      return solutions;
+    });
+    std::cout << "\"p3p\": {" << json_fields(single) << "}, \"p3p_batch\": {" << json_fields(batch) << "}";
+  } else {
+    Buffers buffers(n_max);
+    const Timing solve = best_pass(repeats, count, [&] {
+      std::size_t solutions = 0;
+      for (const CProblem& p : problems) {
+        if (pnp_solve(&p.problem, nullptr, &buffers.result) == PNP_OK) solutions += buffers.result.rotation.count;
+      }
+      return solutions;
+    });
+    std::cout << json_fields(solve);
+  }
+  std::cout << ", \"compiler\": " << pnpkit::bench::json_string(pnpkit::bench::compiler())
             << ", \"build\": " << pnpkit::bench::json_string(pnpkit::bench::build_description()) << "}\n";
   return 0;
 }

@@ -3,9 +3,10 @@
 # Emscripten for the wasm build, Chromium for the browser tests, and the npm packages of
 # package-lock.json. Quick when everything is present: apt-get runs only when a package is
 # missing, and `npm ci` only when node_modules does not match the lock file.
+# Arguments are more Debian packages to install the same way (scripts/bench.sh adds libopencv-dev).
 set -euo pipefail
 
-packages=(cmake ninja-build g++ libeigen3-dev catch2 nlohmann-json3-dev emscripten chromium)
+packages=(cmake ninja-build g++ libeigen3-dev catch2 nlohmann-json3-dev emscripten chromium "$@")
 # Node.js and npm come with these machines; a bare Debian gets its own.
 if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then packages+=(nodejs npm); fi
 
