@@ -42,12 +42,6 @@ bool newton_step(const TripleData& q, const Eigen::Vector3d& X, Eigen::Vector3d&
 
 }  // namespace
 
-TripleData triple_from_bearings(const std::array<Eigen::Vector3d, 3>& b, double d12, double d13, double d23) {
-  return {b[0].dot(b[1]), b[0].dot(b[2]), b[1].dot(b[2]),
-          (b[0] - b[1]).squaredNorm(), (b[0] - b[2]).squaredNorm(), (b[1] - b[2]).squaredNorm(),
-          d12, d13, d23};
-}
-
 TripleData triple_from_cosines(double c12, double c13, double c23, double d12, double d13, double d23) {
   return {c12, c13, c23, 2 * (1 - c12), 2 * (1 - c13), 2 * (1 - c23), d12, d13, d23};
 }

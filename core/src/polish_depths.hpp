@@ -23,9 +23,12 @@ struct TripleData {
   double d12, d13, d23;  // |M_i - M_j|
 };
 
-// From unit bearings: the q_ij are computed from b_i - b_j directly.
-TripleData triple_from_bearings(const std::array<Eigen::Vector3d, 3>& unit_bearings, double d12, double d13,
-                                double d23);
+// From unit bearings: the q_ij are computed from b_i - b_j directly. Inline: the fast P3P calls it.
+inline TripleData triple_from_bearings(const std::array<Eigen::Vector3d, 3>& b, double d12, double d13, double d23) {
+  return {b[0].dot(b[1]), b[0].dot(b[2]), b[1].dot(b[2]),
+          (b[0] - b[1]).squaredNorm(), (b[0] - b[2]).squaredNorm(), (b[1] - b[2]).squaredNorm(),
+          d12, d13, d23};
+}
 // From cosines alone (the distance-based definition posed directly).
 TripleData triple_from_cosines(double c12, double c13, double c23, double d12, double d13, double d23);
 
