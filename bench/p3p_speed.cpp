@@ -15,11 +15,12 @@
 // Defaults: 10^6 problems, 5 passes, 10^5 reference problems, seed 1.
 //
 // Instructions per solve (callgrind): count only inside pnpkit::p3p_poses, on a small run without
-// the reference solvers, and divide the Ir total by the "fast calls" line the run prints:
+// the reference solvers, and divide the Ir total by the "p3p_poses calls" line the run prints (the
+// single solves and the batch runs' together: both are collected):
 //   valgrind --tool=callgrind --callgrind-out-file=/tmp/p3p.callgrind
 //     --toggle-collect='pnpkit::p3p_poses(*' build/bench/pnpkit_bench_p3p_speed
 //     --problems 10000 --passes 1 --reference-problems 0          (one command line)
-//   callgrind_annotate /tmp/p3p.callgrind | head -20    # "PROGRAM TOTALS" Ir / fast calls
+//   callgrind_annotate /tmp/p3p.callgrind | head -20    # "PROGRAM TOTALS" Ir / p3p_poses calls
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -266,7 +267,9 @@ int main(int argc, char** argv) {
   std::printf("\n  pnp_p3p_batch, %zu problems: 1 thread %.1f ns/problem (%.2f M/s), 2 threads %.1f ns/problem "
               "(%.2f M/s), scaling %.2fx\n",
               p.n, batch1, 1e3 / batch1, batch2, 1e3 / batch2, batch1 / batch2);
-  std::printf("  fast calls: %lld (for callgrind: Ir / fast calls = instructions per solve)\n", fast_calls);
+  // Each batch_ns pass solves every problem once, on 1 and then 2 threads.
+  const long long calls = fast_calls + 2 * static_cast<long long>(passes * p.n);
+  std::printf("  p3p_poses calls: %lld (for callgrind: Ir / p3p_poses calls = instructions per solve)\n", calls);
 
   if (!json_path.empty()) {
     std::ofstream out(json_path);
