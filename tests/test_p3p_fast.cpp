@@ -2,6 +2,8 @@
 // poses and counts on random problems, on Theorem 3's four-solution configurations, on cases
 // (ii)-(iv) built on purpose and near the degenerate ones; the batch against single calls.
 #include <cmath>
+#include <cstdlib>
+#include <new>
 #include <vector>
 
 #include "configurations.hpp"
@@ -39,7 +41,66 @@ P3PPoses check_agrees(const std::array<Vec3, 3>& M, const std::array<Vec3, 3>& b
 
 std::array<Vec3, 3> rays_of(const P3PSample& s) { return s.rays; }
 
+// Heap allocations made while counting is on (this binary's operator new counts them; one thread).
+bool counting_allocations = false;
+long allocations = 0;
+
 }  // namespace
+
+// GCC takes malloc/free inside replaced operators for a mismatch: they are the pair here.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void* operator new(std::size_t size) {
+  if (counting_allocations) ++allocations;
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
+
+TEST_CASE("fast P3P: no heap allocation, on the fast route and on the exact fallback", "[p3p_fast]") {
+  // The inputs first (the generators allocate), then only p3p_poses and pnp_p3p under the counter.
+  Rng rng("fast P3P: no heap allocation");
+  std::vector<std::array<Vec3, 3>> M, b;
+  for (int k = 0; k < 2000; ++k) {
+    const P3PSample s = lambda_twist_sample(rng);
+    M.push_back(s.object_points);
+    b.push_back(s.rays);
+  }
+  // Theorem 3 (case (ii) on the fast route) and the equilateral triangle seen along its axis at
+  // h = 1/sqrt(2), where the rays are mutually perpendicular (case (iv), on the exact fallback).
+  const std::array<Vec3, 3> equilateral{Vec3(1, 0, 0), Vec3(-0.5, std::sqrt(3) / 2, 0), Vec3(-0.5, -std::sqrt(3) / 2, 0)};
+  M.push_back(equilateral);
+  b.push_back(require_ok(construct_theorem3(equilateral, 2.0)).bearings);
+  M.push_back(equilateral);
+  const Vec3 O(0, 0, 1 / std::sqrt(2.0));
+  b.push_back({equilateral[0] - O, equilateral[1] - O, equilateral[2] - O});
+  M.push_back({equilateral[0], equilateral[0], equilateral[2]});  // refused: coincident points
+  b.push_back(b.back());
+  counting_allocations = true;
+  const std::vector<double> counted(3);  // the counter counts
+  counting_allocations = false;
+  REQUIRE(allocations == 1);
+  allocations = 0;
+  long solutions = 0;
+  P3PPoses poses;
+  counting_allocations = true;
+  for (std::size_t i = 0; i < M.size(); ++i) {
+    if (p3p_poses(M[i], b[i], poses) == Status::ok) solutions += poses.count;
+    double R[36], t[12], object[9], rays[9];
+    for (int j = 0; j < 3; ++j)
+      for (int c = 0; c < 3; ++c) {
+        object[3 * j + c] = M[i][j][c];
+        rays[3 * j + c] = b[i][j][c];
+      }
+    size_t count = 0;
+    pnp_p3p(object, rays, R, t, &count);
+  }
+  counting_allocations = false;
+  CHECK(allocations == 0);
+  CHECK(solutions > 3000);  // the loop did solve
+}
 
 TEST_CASE("fast P3P: random Lambda Twist problems agree with the exact solver", "[p3p_fast]") {
   Rng rng("fast P3P: random Lambda Twist problems");
