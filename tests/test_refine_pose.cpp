@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -350,4 +351,79 @@ TEST_CASE("refine: bearings that point backwards", "[refine]") {
   one.bearings = {Vec3(0, 0, -1), Vec3(1, 0, 1), Vec3(0, 1, 1)};
   const Normalized q = require_ok(normalize(one));
   assert_near(refine::reprojection_cost(q, Pose{}), 4.0, 1e-15, "antipodal cost");
+}
+
+namespace {
+
+// Moving pose by eps along any of the 12 directions +-w_k, +-dt_k (eps relative to |t| for dt)
+// does not lower its cost: the refinement's gradient, and so its Jacobian, is the cost's.
+void check_minimum(const Normalized& p, const Pose& pose, double eps) {
+  const double cost = refine::reprojection_cost(p, pose);
+  for (int k = 0; k < 6; ++k)
+    for (const double sign : {-1.0, 1.0}) {
+      Pose q = pose;
+      if (k < 3) q.R = Eigen::AngleAxisd(sign * eps, Vec3::Unit(k)).toRotationMatrix() * pose.R;
+      else q.t[k - 3] += sign * eps * pose.t.norm();
+      INFO("direction " << k << " sign " << sign);
+      CHECK(refine::reprojection_cost(p, q) >= cost);
+    }
+}
+
+}  // namespace
+
+TEST_CASE("refine: the sampled first stage (n > 64) keeps exact and noisy answers", "[refine]") {
+  Rng rng(std::string("refine: the sampled first stage"));
+  for (const ImageKind kind : {ImageKind::pixels, ImageKind::normalized, ImageKind::bearings})
+    for (const int n : {65, 200, 1000}) {
+      INFO(kind_name(kind) << " n = " << n);
+      // Exact data: the truth to rounding, as with one stage.
+      const Scene s = scene_in_front(rng, n);
+      const Normalized exact = require_ok(normalize(image_of(s, kind, rng)));
+      const refine::Refined r = refine::refine_pose(exact, perturb(s.truth, rng, 0.1, 0.1));
+      CHECK(r.converged);
+      CHECK(rotation_error(r.pose.R, s.truth.R) <= 1e-10);
+      CHECK(translation_error(r.pose, s.truth) <= 1e-10);
+      CHECK(r.residual <= 1e-10);
+
+      // Noisy data: a minimum of the cost over every point, which refining again does not move,
+      // and the fields describe the returned pose.
+      const Normalized noisy = require_ok(normalize(image_of(s, kind, rng, 1.0, 1e-3)));
+      const refine::Refined first = refine::refine_pose(noisy, perturb(s.truth, rng, 0.05, 0.05));
+      REQUIRE(first.converged);
+      check_minimum(noisy, first.pose, 1e-6);
+      const refine::Refined again = refine::refine_pose(noisy, first.pose);
+      CHECK(rotation_error(again.pose.R, first.pose.R) <= 1e-9);
+      CHECK(translation_error(again.pose, first.pose) <= 1e-9);
+      assert_near(first.cost, refine::reprojection_cost(noisy, first.pose), 1e-12 * first.cost, "cost field");
+      assert_near(first.residual, ray_angle_residual(noisy.object_points, noisy.rays, first.pose.R, first.pose.t),
+                  1e-12, "residual field");
+      CHECK(std::abs(first.pose.R.determinant() - 1) <= 1e-14);
+      CHECK(first.iterations <= 20);
+    }
+}
+
+TEST_CASE("refine: least_squares_from_best_start refines the start that fits best", "[refine]") {
+  Rng rng(std::string("refine: least_squares_from_best_start"));
+  for (const int n : {12, 300}) {
+    const Scene s = scene_in_front(rng, n);
+    const Normalized p = require_ok(normalize(image_of(s, ImageKind::pixels, rng, 1.0)));
+    // A good start among far ones (a half turn puts every point behind the camera; a reflection
+    // is no rotation): the minimum is the good start's.
+    const Mat3 half_turn = Eigen::AngleAxisd(kPi, Vec3::UnitY()).toRotationMatrix();
+    const Pose good = perturb(s.truth, rng, 0.02, 0.02);
+    const std::vector<Pose> starts{Pose{half_turn * s.truth.R, half_turn * s.truth.t},
+                                   perturb(s.truth, rng, 0.6, 0.3), good,
+                                   Pose{s.truth.R * Vec3(1, 1, -1).asDiagonal(), s.truth.t}};
+    const std::optional<LeastSquaresSolution> best = refine::least_squares_from_best_start(p, starts);
+    REQUIRE(best.has_value());
+    const std::vector<LeastSquaresSolution> alone = refine::least_squares(p, {good});
+    REQUIRE(alone.size() == 1);
+    INFO("n = " << n);
+    CHECK(rotation_error(best->R, alone[0].R) <= 1e-12);
+    CHECK(best->cost == alone[0].cost);
+    CHECK(best->rms_px.has_value());
+    // Nothing to refine, or only starts that end behind the camera: no minimum.
+    CHECK(!refine::least_squares_from_best_start(p, {}).has_value());
+    CHECK(!refine::least_squares_from_best_start(p, {starts[0]}).has_value());
+  }
 }

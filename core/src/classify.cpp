@@ -1,6 +1,6 @@
 #include "classify.hpp"
 
-#include <Eigen/SVD>
+#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <cmath>
@@ -49,6 +49,31 @@ double collinearity_from_distances(const Eigen::MatrixXd& d) {
   return sixteen_area2 < 0 ? -s : s;
 }
 
+// The singular values of the n x 3 matrix of the points minus their mean, largest first, without
+// forming it (an n x 3 SVD costs more than the rest of the least-squares route): the eigenvectors V
+// of its scatter matrix, then the Gram matrix G of the centred points in that frame. G is diagonal
+// but for rounding, and its entries keep the small singular values to full precision, which the
+// scatter's eigenvalues would lose to eps times the largest. The two smaller directions are read
+// from their 2 x 2 block, as they mix where they are close (nearly collinear points); mixing with
+// the largest changes it only to second order.
+Vec3 centred_singular_values(const std::vector<Vec3>& M) {
+  Vec3 mean = Vec3::Zero();
+  for (const Vec3& m : M) mean += m;
+  mean /= static_cast<double>(M.size());
+  Mat3 S = Mat3::Zero();
+  for (const Vec3& m : M) S.noalias() += (m - mean) * (m - mean).transpose();
+  const Mat3 V = Eigen::SelfAdjointEigenSolver<Mat3>(S).eigenvectors().rowwise().reverse();  // largest first
+  Mat3 G = Mat3::Zero();
+  for (const Vec3& m : M) {
+    const Vec3 q = V.transpose() * (m - mean);
+    G.noalias() += q * q.transpose();
+  }
+  const double a = G(1, 1), b = G(1, 2), d = G(2, 2);
+  const double larger = 0.5 * (a + d) + std::hypot(0.5 * (a - d), b);
+  const double smaller = larger > 0 ? std::max(0.0, (a * d - b * b) / larger) : 0;
+  return Vec3(std::sqrt(G(0, 0)), std::sqrt(larger), std::sqrt(smaller));
+}
+
 // A near-degeneracy: record its condition number; past 1 / sqrt(eps) half the digits are gone.
 void note_condition(Configuration& c, double condition, const char* what) {
   c.condition_number = std::max(c.condition_number, condition);
@@ -66,14 +91,7 @@ namespace detail {
 // n >= 4 points: collinear, coplanar or general, each decided to within tolerance as a ratio of
 // the out-of-line or out-of-plane spread to the points' extent.
 void classify_points(const Normalized& p, double tol, Configuration& c) {
-  const int n = p.n;
-  const auto& M = p.object_points;
-  Eigen::MatrixXd centred(n, 3);
-  Vec3 mean = Vec3::Zero();
-  for (const Vec3& m : M) mean += m / n;
-  for (int i = 0; i < n; ++i) centred.row(i) = (M[i] - mean).transpose();
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(centred);
-  const Vec3 sv = svd.singularValues();
+  const Vec3 sv = centred_singular_values(p.object_points);
   const double line_spread = sv[1] / sv[0], plane_spread = sv[2] / sv[0];
   if (line_spread <= tol) {
     c.points = PointConfiguration::collinear;

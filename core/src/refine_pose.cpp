@@ -1,11 +1,15 @@
 // Least-squares refinement of a pose: Levenberg-Marquardt on SO(3) x R^3 (see refine_pose.hpp).
 //
-// Parameters and update. The step is (w, dt) in R^6 with R <- exp([w]x) R (Rodrigues) and
-// t <- t + dt. With P = R M the camera point X = P + t moves by dX = w x P + dt = [-[P]x | I] (w, dt).
+// Parameters and update. The step is (w, dt) in R^6, a motion of the camera frame: R <- exp([w]x) R
+// (Rodrigues) and t <- exp([w]x) t + dt, so every camera point X = R M + t moves to exp([w]x) X + dt,
+// by dX = w x X + dt = [-[X]x | I] (w, dt) to first order: the Jacobian depends on X alone.
 //
 // Error models (two residuals per point; a point that has no residual is "invalid"):
 //   pixels      r = A (x/z - m_x/m_z, y/z - m_y/m_z), A = [[fx, skew], [0, fy]]. This is K applied to
-//               the projection of X minus K applied to m_i, in pixels (the cx, cy cancel).
+//               the projection of X minus K applied to m_i, in pixels (the cx, cy cancel). With
+//               (u, v) = (x/z, y/z), d(u, v) / d(w, dt) is the interaction matrix of visual servoing,
+//                 [-u v, 1 + u^2, -v, 1/z, 0, -u/z; -(1 + v^2), u v, u, 0, 1/z, -v/z],
+//               and the pixel rows are A times it.
 //   normalized  the same with A = I: the error on the normalized image plane.
 //   bearings    r = E^T f / h with f = X / |X|, b the unit bearing, E = [e1 e2] an orthonormal basis
 //               of the plane orthogonal to b, c = b.f and h = cos(theta/2) = sqrt((1 + c) / 2).
@@ -23,13 +27,38 @@
 //
 // Iteration. Gauss-Newton normal equations J^T J (6x6) and J^T r accumulated point by point in
 // fixed-size types (no heap allocation per iteration), Marquardt's scaling (H + lambda diag(H)) so the
-// damping does not depend on units, Nielsen's gain-ratio update of lambda. Stops with converged =
-// true on a small step (|w| <= 1e-12 rad and |dt| <= 1e-12 max(|t|, object size)), on a relative
-// decrease of the cost below 1e-12, or when every Jacobian column is orthogonal to the residual
-// within 1e-10 (MINPACK's gtol test). Every solve of the 6x6 system counts as an iteration.
+// damping does not depend on units, Nielsen's gain-ratio update of lambda. Every solve of the 6x6
+// system counts as an iteration. The iteration stops with converged = true
+//   - when every Jacobian column is orthogonal to the residual within 1e-10 (MINPACK's gtol test),
+//   - on a small step, its size s = max(|w|, |dt| / max(|t|, object size)) at most 1e-12; on one
+//     whose predicted decrease p is at most ftol = 1e-12 of the cost; or on one after which the
+//     next step would be both: within 1e-9 (rad, and relative; far below any noise's effect) and
+//     gaining at most ftol. The next step is estimated from the rate of the last two, as
+//     s_k^2 / s_(k-1) and p_k^2 / p_(k-1), with J^T J fresh at this point and the previous step
+//     taken; when convergence is quadratic the rate only improves, so the estimate errs high.
+//     Exact data keeps iterating to the small step (its cost is rounding). That step is the last:
+//     its pass computes the cost and the residual only, and it is taken unless it raises the cost
+//     by more than ftol of it plus rounding (n (1e-10 u)^2, u as for merging below), which is all
+//     that a step this short can change;
+//   - on an actual relative decrease below ftol.
+// Each trial point costs one pass over the points. Two rules keep the passes few and cheap, which
+// is what the time goes on at large n:
+//   - A step whose predicted decrease is below 1e-6 of the cost is too short to change J^T J
+//     noticeably (the pose moves by about 1e-3 of the noise's effect): its pass forms J^T r only and
+//     the iteration keeps J^T J, still converging much faster than the noise can be resolved.
+//   - For n > 64 a first stage runs on a sample of 32 points spread over the index range by the
+//     golden-ratio sequence frac(k / phi) (so no ordering of the input, grid rows or scan lines,
+//     lines them up) with ftol = 1e-4: it brings the pose to within a fraction of the sample's noise
+//     of the minimum at 32 points' cost a pass; the second stage, on every point, then needs two or
+//     three passes. The second stage starts undamped (lambda at its floor, 1e-16): it starts within
+//     the sample's noise of the minimum, where Gauss-Newton converges fastest, and a step that fails
+//     raises lambda as usual. A first stage that leaves a point behind the camera is discarded.
+// The residual (largest ray angle) is found in the last pass by a key that orders the angles,
+// sin^2 theta forwards and 2 - sin^2 theta backwards, and one atan2 at the largest.
 //
 // Merging in least_squares. Two refinements reach the same minimum when neither is distinguishable
-// from the other by the error: with Delta = (log(R_b R_a^T), t_b - t_a) and H the Gauss-Newton matrix,
+// from the other by the error: with dR = R_b R_a^T, Delta = (log dR, t_b - dR t_a) (the motion from
+// one to the other in the step's coordinates) and H the Gauss-Newton matrix,
 // Delta^T H Delta is the cost increase the quadratic model predicts for moving from one to the other.
 // They merge when that (at both ends) and the difference of their costs are below
 //   1e-6 sigma^2 + n (1e-10 u)^2,   sigma^2 = cost / max(1, 2n - 6),
@@ -49,23 +78,32 @@
 #include <Eigen/SVD>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+
+#include "geometry.hpp"
 
 namespace pnpkit::refine {
 
 namespace {
 
+using Vec2 = Eigen::Vector2d;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 using Mat6 = Eigen::Matrix<double, 6, 6>;
 using Mat23 = Eigen::Matrix<double, 2, 3>;
 
 constexpr double kInvalidPenalty = 1e20;  // per point behind the camera, in squared residual units
 constexpr double kXTol = 1e-12;           // step: radians, and relative to the translation scale
+constexpr double kXTolNext = 1e-9;        // the estimated next step after the last one
 constexpr double kFTol = 1e-12;           // relative decrease of the cost
 constexpr double kGTol = 1e-10;           // cosine between the residual and a Jacobian column
+constexpr double kKeepHessian = 1e-6;     // relative predicted decrease of a step that keeps J^T J
+constexpr int kSamplePoints = 32;         // the first stage's points, for n > 2 kSamplePoints
+constexpr double kSampleFTol = 1e-4;      // the first stage's ftol
+constexpr double kLambdaFloor = 1e-16;    // the smallest damping
 constexpr double kMergeSigmas2 = 1e-6;    // (1e-3 sigma)^2
-constexpr double kMergeRounding = 1e-10;  // relative residual treated as rounding for exact data
+constexpr double kRounding = 1e-10;       // relative residual treated as rounding for exact data
 constexpr double kMergeLocal = 1e-2;      // trust radius of the quadratic model, rad and relative
 
 struct Cost {
@@ -148,6 +186,8 @@ struct Model {
   Eigen::Matrix2d A = Eigen::Matrix2d::Identity();  // pixels: [[fx, skew], [0, fy]]
   double scale = 1;                                 // object size, for the step and merge tests
   double unit = 1;                                  // size of a residual: max(fx, fy) in pixels
+  double rounding = 0;                              // n (kRounding unit)^2: a cost that is rounding
+  std::vector<Vec2> observed;                       // pixels, normalized: m_i on the plane z = 1
 };
 
 Model make_model(const Normalized& p) {
@@ -165,82 +205,304 @@ Model make_model(const Normalized& p) {
     Vec3 centroid = Vec3::Zero();
     for (int i = 0; i < m.n; ++i) centroid += p.object_points[i];
     centroid /= m.n;
-    double size = 0;
-    for (int i = 0; i < m.n; ++i) size = std::max(size, (p.object_points[i] - centroid).norm());
-    if (size > 0 && std::isfinite(size)) m.scale = size;
+    double size2 = 0;
+    for (int i = 0; i < m.n; ++i) size2 = std::max(size2, (p.object_points[i] - centroid).squaredNorm());
+    if (const double size = std::sqrt(size2); size > 0 && std::isfinite(size)) m.scale = size;
+  }
+  m.rounding = m.n * (kRounding * m.unit) * (kRounding * m.unit);
+  if (m.kind != ImageKind::bearings) {
+    m.observed.resize(n);
+    for (size_t i = 0; i < n; ++i) m.observed[i] = p.rays[i].head<2>() / p.rays[i].z();
   }
   return m;
 }
 
+// The points a pass visits: index[0..count), or 0..count-1 without an index.
+struct Points {
+  const int* index = nullptr;
+  int count = 0;
+  int operator[](int k) const { return index ? index[k] : k; }
+};
+
+// The first stage's sample (see the header comment); count 0 where there is none.
+struct Sample {
+  std::array<int, kSamplePoints> index{};
+  int count = 0;
+  explicit Sample(int n) {
+    if (n <= 2 * kSamplePoints) return;
+    const double inverse_phi = 0.6180339887498949;
+    for (int k = 0; k < kSamplePoints; ++k) {
+      const double f = k * inverse_phi - std::floor(k * inverse_phi);
+      index[k] = std::min(n - 1, static_cast<int>(f * n));
+    }
+    count = kSamplePoints;
+  }
+  Points points() const { return {index.data(), count}; }
+};
+
 using Jacobian = Eigen::Matrix<double, 2, 6>;
 
-// The residual r of point i at (R, t) and, when J is given, its Jacobian in (w, dt). Returns false
-// when the point has no residual (behind the camera, or at the optical centre for bearings).
-bool point_residual(const Model& m, int i, const Mat3& R, const Vec3& t, Eigen::Vector2d& r, Jacobian* J) {
-  const Vec3 P = R * m.p->object_points[i];
-  const Vec3 X = P + t;
-  Mat23 B;  // dr / dX
+// The residual r of point i at camera point X and, with kJacobian, its Jacobian in (w, dt). Returns
+// false when the point has no residual (behind the camera, or at the optical centre for bearings).
+template <bool kJacobian>
+bool point_residual(const Model& m, int i, const Vec3& X, Vec2& r, Jacobian& J) {
   if (m.kind == ImageKind::bearings) {
     const double rho = X.norm();
     if (!(rho > 0) || !std::isfinite(rho)) return false;
     const Vec3 f = X / rho;
     const Vec3& b = m.p->bearings[i];
     const Mat23 E = tangent_basis(b);
-    const Eigen::Vector2d s = E * f;  // |s| = sin(theta)
+    const Vec2 s = E * f;  // |s| = sin(theta)
     const double h2 = 0.5 * (1 + b.dot(f));
     if (!(h2 > 1e-12)) {  // within 2e-6 rad of the antipode: |r| = 2, and no pull either way
       const double sn = s.norm();
-      r = sn > 0 ? Eigen::Vector2d((2 / sn) * s) : Eigen::Vector2d(2, 0);
-      if (J) J->setZero();
+      r = sn > 0 ? Vec2((2 / sn) * s) : Vec2(2, 0);
+      if (kJacobian) J.setZero();
       return true;
     }
     const double h = std::sqrt(h2);
     r = s / h;
-    if (!J) return true;
+    if (!kJacobian) return true;
     // d(s / h) / df = E / h - s b^T / (4 h^3), and df / dX = (I - f f^T) / rho.
     const Mat23 dr_df = E / h - (s * b.transpose()) / (4 * h * h2);
-    B = dr_df * ((Mat3::Identity() - f * f.transpose()) / rho);
-  } else {
-    const double z = X.z();
-    if (!(z > 0)) return false;
-    const Vec3& ray = m.p->rays[i];
-    const double u = X.x() / z, v = X.y() / z;
-    r = m.A * Eigen::Vector2d(u - ray.x() / ray.z(), v - ray.y() / ray.z());
-    if (!J) return true;
-    Mat23 dp_dX;
-    dp_dX << 1 / z, 0, -u / z, 0, 1 / z, -v / z;
-    B = m.A * dp_dX;
+    const Mat23 B = dr_df * ((Mat3::Identity() - f * f.transpose()) / rho);
+    for (int k = 0; k < 2; ++k) J.row(k) << X.cross(B.row(k).transpose()).transpose(), B.row(k);  // dX = w x X + dt
+    return true;
   }
-  J->leftCols<3>() = -B * skew(P);  // dX / dw = -[P]x
-  J->rightCols<3>() = B;            // dX / dt = I
+  const double z = X.z();
+  if (!(z > 0)) return false;
+  const double inverse_z = 1 / z;
+  const double u = X.x() * inverse_z, v = X.y() * inverse_z;
+  r = m.A * Vec2(u - m.observed[i].x(), v - m.observed[i].y());
+  if (kJacobian) {
+    const double uv = u * v;
+    J << -uv, 1 + u * u, -v, inverse_z, 0, -u * inverse_z,  //
+        -(1 + v * v), uv, u, 0, inverse_z, -v * inverse_z;
+    J.row(0) = m.A(0, 0) * J.row(0) + m.A(0, 1) * J.row(1);  // A is upper triangular
+    J.row(1) *= m.A(1, 1);
+  }
   return true;
 }
 
-// The cost at (R, t) and, when H is given, the Gauss-Newton matrix J^T J and gradient g = J^T r.
-Cost evaluate(const Model& m, const Mat3& R, const Vec3& t, Mat6* H = nullptr, Vec6* g = nullptr) {
-  Cost c;
-  if (H) {
-    H->setZero();
-    g->setZero();
-  }
-  Eigen::Vector2d r;
+// What one pass over the points computes besides the cost.
+enum class Need { cost, residual, gradient, hessian };
+
+struct Pass {
+  Cost cost;
+  Mat6 H = Mat6::Zero();  // the Gauss-Newton matrix J^T J (Need::hessian)
+  Vec6 g = Vec6::Zero();  // the gradient J^T r (Need::gradient and Need::hessian)
+  int worst = -1;         // the point with the largest ray angle (Need::residual)
+};
+
+template <Need kNeed>
+Pass evaluate(const Model& m, Points points, const Mat3& R, const Vec3& t) {
+  constexpr bool kJacobian = kNeed == Need::gradient || kNeed == Need::hessian;
+  Pass out;
+  double worst_key = -1;
+  Vec2 r;
   Jacobian J;
-  for (int i = 0; i < m.n; ++i) {
-    if (!point_residual(m, i, R, t, r, H ? &J : nullptr)) {
-      ++c.invalid;
+  for (int k = 0; k < points.count; ++k) {
+    const int i = points[k];
+    const Vec3 X = R * m.p->object_points[i] + t;
+    if constexpr (kNeed == Need::residual) {
+      // Orders the angles as atan2 does, without one: sin^2 from the cross product, the side from
+      // the dot product; a NaN stays the worst.
+      const Vec3& ray = m.p->rays[i];
+      const double d = ray.squaredNorm() * X.squaredNorm();
+      const double sin2 = d > 0 ? ray.cross(X).squaredNorm() / d : 0;
+      const double key = ray.dot(X) >= 0 ? sin2 : 2 - sin2;
+      if (key > worst_key || std::isnan(key)) {
+        worst_key = key;
+        out.worst = i;
+      }
+    }
+    if (!point_residual<kJacobian>(m, i, X, r, J)) {
+      ++out.cost.invalid;
       continue;
     }
-    c.sum += r.squaredNorm();
-    if (H) {
-      // The upper triangle of J^T J only, in the order Eigen's product sums (the same bits): the
-      // accumulation is most of an iteration's time at large n.
-      for (int b = 0; b < 6; ++b)
-        for (int a = 0; a <= b; ++a) (*H)(a, b) += J(0, a) * J(0, b) + J(1, a) * J(1, b);
-      g->noalias() += J.transpose() * r;
+    out.cost.sum += r.squaredNorm();
+    if constexpr (kJacobian) {
+      out.g.noalias() += J.transpose() * r;
+      // The upper triangle only: the accumulation is most of a pass's time.
+      if constexpr (kNeed == Need::hessian)
+        for (int b = 0; b < 6; ++b)
+          for (int a = 0; a <= b; ++a) out.H(a, b) += J(0, a) * J(0, b) + J(1, a) * J(1, b);
     }
   }
-  if (H) *H = H->selfadjointView<Eigen::Upper>();
-  return c;
+  if constexpr (kNeed == Need::hessian) out.H = out.H.selfadjointView<Eigen::Upper>();
+  return out;
+}
+
+Points all_points(const Model& m) { return {nullptr, m.n}; }
+
+// The Levenberg-Marquardt state: the pose, what the last pass found there, and the damping.
+struct Search {
+  Mat3 R;
+  Vec3 t;
+  Pass at;                // the cost and g at (R, t); H there or at an earlier point
+  bool verified = false;  // at is a Need::residual pass at (R, t), R projected onto SO(3)
+  bool fresh = true;      // at.H was computed at (R, t)
+  double previous_size = 0, previous_decrease = 0;  // of the step that led to (R, t); 0 if none
+  double lambda = 1e-3, nu = 2;
+  int iterations = 0;
+  bool converged = false;
+};
+
+// Iterates on points from s (s.at evaluated on them) for at most budget iterations, stopping as
+// the header comment says with tolerance ftol. With take_last, a last step is evaluated and taken
+// if it lowers the cost; without, the search stops before it.
+void search(const Model& m, Points points, Search& s, int budget, double ftol, bool take_last) {
+  for (int used = 0; used < budget;) {
+    const Cost& cost = s.at.cost;
+    if (cost.sum == 0 && cost.invalid == 0) {  // exact fit
+      s.converged = true;
+      return;
+    }
+    Vec6 D = s.at.H.diagonal();
+    const double largest = D.maxCoeff();
+    if (!(largest > 0) || !std::isfinite(largest)) return;  // no point constrains the pose
+    D = D.cwiseMax(1e-12 * largest);
+    // Gradient test: every column of J nearly orthogonal to r.
+    if ((s.at.g.cwiseAbs().array() / D.cwiseSqrt().array()).maxCoeff() <= kGTol * std::sqrt(cost.sum)) {
+      s.converged = true;
+      return;
+    }
+
+    ++used;
+    ++s.iterations;
+    Mat6 A = s.at.H;
+    A.diagonal() += s.lambda * D;
+    const Vec6 step = -A.ldlt().solve(s.at.g);
+    if (!step.allFinite()) {
+      s.lambda = std::min(s.lambda * s.nu, 1e32);
+      s.nu = std::min(s.nu * 2, 1e8);
+      s.previous_size = 0;
+      continue;
+    }
+    const Vec3 w = step.head<3>(), dt = step.tail<3>();
+    const double size = std::max(w.norm(), dt.norm() / std::max(s.t.norm(), m.scale));
+    const double predicted = -s.at.g.dot(step) + s.lambda * step.dot(D.cwiseProduct(step));
+    const bool clean = cost.invalid == 0;
+    const bool next_negligible = clean && s.fresh && s.previous_size > 0 && s.previous_decrease > 0 &&
+                                 size * (size / s.previous_size) <= kXTolNext &&
+                                 predicted * (predicted / s.previous_decrease) <= ftol * cost.sum;
+    if (size <= kXTol || next_negligible || (clean && predicted <= ftol * cost.sum)) {  // the last step
+      s.converged = true;
+      if (!take_last) return;
+      const Mat3 dR = exp_so3(w);
+      const Mat3 R_last = project_to_so3(dR * s.R);
+      const Vec3 t_last = dR * s.t + dt;
+      const Pass last = evaluate<Need::residual>(m, points, R_last, t_last);
+      if (last.cost.invalid == cost.invalid && last.cost.sum <= cost.sum + ftol * cost.sum + m.rounding) {
+        s.R = R_last;
+        s.t = t_last;
+        s.at = last;
+        s.verified = true;
+      }
+      return;
+    }
+    const Mat3 dR = exp_so3(w);
+    const Mat3 R_trial = dR * s.R;
+    const Vec3 t_trial = dR * s.t + dt;
+    Pass trial;
+    const bool keep = clean && predicted <= kKeepHessian * cost.sum;
+    if (keep) {
+      trial = evaluate<Need::gradient>(m, points, R_trial, t_trial);
+      trial.H = s.at.H;
+    } else {
+      trial = evaluate<Need::hessian>(m, points, R_trial, t_trial);
+    }
+    if (!better(trial.cost, cost)) {
+      s.lambda = std::min(s.lambda * s.nu, 1e32);
+      s.nu = std::min(s.nu * 2, 1e8);
+      s.previous_size = 0;
+      continue;
+    }
+    const double decrease = cost.sum - trial.cost.sum;
+    const bool same_points = trial.cost.invalid == cost.invalid;
+    const double rho = (same_points && predicted > 0) ? decrease / predicted : 1.0;
+    const bool flat = same_points && decrease <= ftol * cost.sum;
+    s.R = R_trial;
+    s.t = t_trial;
+    s.at = trial;
+    s.fresh = !keep;
+    s.previous_size = same_points ? size : 0;
+    s.previous_decrease = same_points ? predicted : 0;
+    const double q = 2 * rho - 1;
+    s.lambda = std::max(s.lambda * std::max(1.0 / 3.0, 1 - q * q * q), kLambdaFloor);
+    s.nu = 2;
+    if (flat) {
+      s.converged = true;
+      return;
+    }
+  }
+}
+
+// refine_pose on a model: the sample's stage, then every point's.
+Refined refine(const Model& m, const Sample& sample, const Pose& start, int max_iterations) {
+  Refined out;
+  out.pose = start;
+  const Normalized& p = *m.p;
+  if (m.n == 0 || !start.R.allFinite() || !start.t.allFinite()) {
+    out.cost = std::numeric_limits<double>::infinity();
+    out.residual = ray_angle_residual(p.object_points, p.rays, start.R, start.t);
+    return out;
+  }
+  if (!(start.R.determinant() > 0)) {  // a reflection (or singular): not a rotation to refine
+    const Pass at = evaluate<Need::cost>(m, all_points(m), start.R, start.t);
+    out.cost = at.cost.total();
+    out.invalid = at.cost.invalid;
+    out.residual = ray_angle_residual(p.object_points, p.rays, start.R, start.t);
+    return out;
+  }
+
+  Search s;
+  s.R = project_to_so3(start.R);
+  s.t = start.t;
+  if (sample.count > 0) {
+    s.at = evaluate<Need::hessian>(m, sample.points(), s.R, s.t);
+    search(m, sample.points(), s, max_iterations / 2, kSampleFTol, false);
+    s.converged = false;
+    s.lambda = kLambdaFloor;
+    s.nu = 2;
+    s.previous_size = 0;
+  }
+  s.at = evaluate<Need::hessian>(m, all_points(m), s.R, s.t);
+  if (sample.count > 0 && s.at.cost.invalid > 0) {  // the sample let other points go behind
+    s = Search{};
+    s.R = project_to_so3(start.R);
+    s.t = start.t;
+    s.at = evaluate<Need::hessian>(m, all_points(m), s.R, s.t);
+  }
+  search(m, all_points(m), s, max_iterations - s.iterations, kFTol, true);
+  if (!s.verified) {
+    s.R = project_to_so3(s.R);  // removes the rounding drift of the products
+    s.at = evaluate<Need::residual>(m, all_points(m), s.R, s.t);
+  }
+  out.pose = {s.R, s.t};
+  out.cost = s.at.cost.total();
+  out.invalid = s.at.cost.invalid;
+  out.residual = s.at.worst < 0 ? 0
+                                : geometry::angle_between(p.rays[s.at.worst], s.R * p.object_points[s.at.worst] + s.t);
+  out.iterations = s.iterations;
+  // With every point behind the camera there was nothing to minimize.
+  out.converged = s.converged && s.at.cost.invalid < m.n;
+  return out;
+}
+
+bool refinable(const Pose& start) { return start.R.allFinite() && start.t.allFinite() && start.R.determinant() > 0; }
+
+// A converged refinement with every point in front, or nullopt.
+std::optional<LeastSquaresSolution> solution(const Model& m, const Refined& r) {
+  if (!r.converged || r.invalid > 0 || !std::isfinite(r.cost)) return std::nullopt;
+  LeastSquaresSolution s;
+  s.R = r.pose.R;
+  s.t = r.pose.t;
+  s.center = -(r.pose.R.transpose() * r.pose.t);
+  s.residual = r.residual;
+  s.cost = r.cost;
+  if (m.kind == ImageKind::pixels) s.rms_px = std::sqrt(r.cost / m.n);
+  return s;
 }
 
 }  // namespace
@@ -248,144 +510,48 @@ Cost evaluate(const Model& m, const Mat3& R, const Vec3& t, Mat6* H = nullptr, V
 double reprojection_cost(const Normalized& p, const Pose& pose) {
   const Model m = make_model(p);
   if (m.n == 0) return std::numeric_limits<double>::infinity();
-  return evaluate(m, pose.R, pose.t).total();
+  return evaluate<Need::cost>(m, all_points(m), pose.R, pose.t).cost.total();
 }
 
 Refined refine_pose(const Normalized& p, const Pose& start, int max_iterations) {
-  Refined out;
-  out.pose = start;
   const Model m = make_model(p);
-  if (m.n == 0 || !start.R.allFinite() || !start.t.allFinite()) {
-    out.cost = std::numeric_limits<double>::infinity();
-    out.residual = ray_angle_residual(p.object_points, p.rays, start.R, start.t);
-    return out;
-  }
-  if (!(start.R.determinant() > 0)) {  // a reflection (or singular): not a rotation to refine
-    out.cost = evaluate(m, start.R, start.t).total();
-    out.residual = ray_angle_residual(p.object_points, p.rays, start.R, start.t);
-    return out;
-  }
-
-  Mat3 R = project_to_so3(start.R);
-  Vec3 t = start.t;
-  Mat6 H, H_trial;
-  Vec6 g, g_trial;
-  Cost cost = evaluate(m, R, t, &H, &g);
-  double lambda = 1e-3, nu = 2;
-  bool converged = false;
-  int iterations = 0;
-  while (iterations < max_iterations) {
-    if (cost.sum == 0 && cost.invalid == 0) {  // exact fit
-      converged = true;
-      break;
-    }
-    Vec6 D = H.diagonal();
-    const double largest = D.maxCoeff();
-    if (!(largest > 0) || !std::isfinite(largest)) break;  // no point constrains the pose
-    D = D.cwiseMax(1e-12 * largest);
-    // Gradient test: every column of J nearly orthogonal to r.
-    if ((g.cwiseAbs().array() / D.cwiseSqrt().array()).maxCoeff() <= kGTol * std::sqrt(cost.sum)) {
-      converged = true;
-      break;
-    }
-
-    ++iterations;
-    Mat6 A = H;
-    A.diagonal() += lambda * D;
-    const Vec6 step = -A.ldlt().solve(g);
-    if (!step.allFinite()) {
-      lambda = std::min(lambda * nu, 1e32);
-      nu = std::min(nu * 2, 1e8);
-      continue;
-    }
-    const Vec3 w = step.head<3>(), dt = step.tail<3>();
-    const bool small = w.norm() <= kXTol && dt.norm() <= kXTol * std::max(t.norm(), m.scale);
-    const Mat3 R_trial = exp_so3(w) * R;
-    const Vec3 t_trial = t + dt;
-    const Cost trial = evaluate(m, R_trial, t_trial, &H_trial, &g_trial);
-    if (better(trial, cost)) {
-      const double predicted = -g.dot(step) + lambda * step.dot(D.cwiseProduct(step));
-      const double decrease = cost.sum - trial.sum;
-      const bool same_points = trial.invalid == cost.invalid;
-      const double rho = (same_points && predicted > 0) ? decrease / predicted : 1.0;
-      const bool flat = same_points && decrease <= kFTol * cost.sum;
-      R = R_trial;
-      t = t_trial;
-      cost = trial;
-      H = H_trial;
-      g = g_trial;
-      const double q = 2 * rho - 1;
-      lambda = std::max(lambda * std::max(1.0 / 3.0, 1 - q * q * q), 1e-16);
-      nu = 2;
-      if (small || flat) {
-        converged = true;
-        break;
-      }
-    } else {
-      if (small) {  // no step this short lowers the cost: a minimum to rounding
-        converged = true;
-        break;
-      }
-      lambda = std::min(lambda * nu, 1e32);
-      nu = std::min(nu * 2, 1e8);
-    }
-  }
-  // With every point behind the camera there was nothing to minimize.
-  if (cost.invalid == m.n) converged = false;
-
-  out.pose.R = project_to_so3(R);  // removes the rounding drift of the products
-  out.pose.t = t;
-  out.cost = evaluate(m, out.pose.R, out.pose.t).total();
-  out.residual = ray_angle_residual(p.object_points, p.rays, out.pose.R, out.pose.t);
-  out.iterations = iterations;
-  out.converged = converged;
-  return out;
+  return refine(m, Sample(m.n), start, max_iterations);
 }
 
 std::vector<LeastSquaresSolution> least_squares(const Normalized& p, const std::vector<Pose>& starts) {
   std::vector<LeastSquaresSolution> out;
   const Model m = make_model(p);
   if (m.n == 0) return out;
+  const Sample sample(m.n);
 
   struct Minimum {
-    Pose pose;
-    double cost = 0;
-    double residual = 0;
+    LeastSquaresSolution s;
     Mat6 H;
   };
   std::vector<Minimum> minima;
   minima.reserve(starts.size());
   for (const Pose& start : starts) {
-    if (!start.R.allFinite() || !start.t.allFinite() || !(start.R.determinant() > 0)) continue;
-    const Refined r = refine_pose(p, start);
-    if (!r.converged) continue;
-    Minimum minimum;
-    Vec6 g;
+    if (!refinable(start)) continue;
+    const std::optional<LeastSquaresSolution> s = solution(m, refine(m, sample, start, kMaxIterations));
+    if (!s) continue;
     // H serves only to merge minima: a single start has none to merge with.
-    const bool merging = starts.size() > 1;
-    const Cost c = evaluate(m, r.pose.R, r.pose.t, merging ? &minimum.H : nullptr, merging ? &g : nullptr);
-    if (c.invalid > 0 || !std::isfinite(c.sum)) continue;  // a point behind the camera
-    minimum.pose = r.pose;
-    minimum.cost = c.sum;
-    minimum.residual = r.residual;
-    minima.push_back(minimum);
+    minima.push_back({*s, starts.size() > 1 ? evaluate<Need::hessian>(m, all_points(m), s->R, s->t).H : Mat6()});
   }
   std::stable_sort(minima.begin(), minima.end(),
-                   [](const Minimum& a, const Minimum& b) { return a.cost < b.cost; });
+                   [](const Minimum& a, const Minimum& b) { return a.s.cost < b.s.cost; });
 
   const double dof = std::max(1, 2 * m.n - 6);
-  const double rounding = m.n * (kMergeRounding * m.unit) * (kMergeRounding * m.unit);
   std::vector<const Minimum*> kept;
   kept.reserve(minima.size());
   for (const Minimum& b : minima) {
     bool duplicate = false;
     for (const Minimum* a : kept) {
-      const double threshold = kMergeSigmas2 * std::max(a->cost, b.cost) / dof + rounding;
-      if (!(std::abs(b.cost - a->cost) <= threshold)) continue;
-      const Mat3 dR = b.pose.R * a->pose.R.transpose();
+      const double threshold = kMergeSigmas2 * std::max(a->s.cost, b.s.cost) / dof + m.rounding;
+      if (!(std::abs(b.s.cost - a->s.cost) <= threshold)) continue;
+      const Mat3 dR = b.s.R * a->s.R.transpose();
       if (!((dR.trace() - 1) / 2 > std::cos(kMergeLocal))) continue;
-      const Vec3 dt = b.pose.t - a->pose.t;
-      const double tscale = std::max({a->pose.t.norm(), b.pose.t.norm(), m.scale});
+      const Vec3 dt = b.s.t - dR * a->s.t;
+      const double tscale = std::max({a->s.t.norm(), b.s.t.norm(), m.scale});
       if (!(dt.norm() <= kMergeLocal * tscale)) continue;
       Vec6 delta;
       delta << log_so3_small(dR), dt;
@@ -399,17 +565,27 @@ std::vector<LeastSquaresSolution> least_squares(const Normalized& p, const std::
   }
 
   out.reserve(kept.size());
-  for (const Minimum* k : kept) {
-    LeastSquaresSolution s;
-    s.R = k->pose.R;
-    s.t = k->pose.t;
-    s.center = -(k->pose.R.transpose() * k->pose.t);
-    s.residual = k->residual;
-    s.cost = k->cost;
-    if (m.kind == ImageKind::pixels) s.rms_px = std::sqrt(k->cost / m.n);
-    out.push_back(s);
-  }
+  for (const Minimum* k : kept) out.push_back(k->s);
   return out;
+}
+
+std::optional<LeastSquaresSolution> least_squares_from_best_start(const Normalized& p, const std::vector<Pose>& starts) {
+  const Model m = make_model(p);
+  if (m.n == 0) return std::nullopt;
+  const Sample sample(m.n);
+  const Points judged = sample.count > 0 ? sample.points() : all_points(m);
+  const Pose* best = nullptr;
+  Cost best_cost;
+  for (const Pose& start : starts) {
+    if (!refinable(start)) continue;
+    const Cost cost = evaluate<Need::cost>(m, judged, start.R, start.t).cost;
+    if (!best || better(cost, best_cost)) {
+      best = &start;
+      best_cost = cost;
+    }
+  }
+  if (!best) return std::nullopt;
+  return solution(m, refine(m, sample, *best, kMaxIterations));
 }
 
 }  // namespace pnpkit::refine

@@ -8,7 +8,6 @@
 // Every route also refines its candidates on the reprojection error: the least-squares set.
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <string>
 
 #include "assemble.hpp"
@@ -49,9 +48,9 @@ std::array<int, 3> choose_triple(const Normalized& p, double tolerance) {
     return best;
   };
   const Vec3& a = p.object_points[0];
-  const int b = farthest([&](const Vec3& m) { return (m - a).norm(); });
+  const int b = farthest([&](const Vec3& m) { return (m - a).squaredNorm(); });
   const Vec3 ab = (p.object_points[b] - a).normalized();
-  const int c = farthest([&](const Vec3& m) { return ((m - a) - ab.dot(m - a) * ab).norm(); });
+  const int c = farthest([&](const Vec3& m) { return ((m - a) - ab.dot(m - a) * ab).squaredNorm(); });
   const Vec3 normal = ab.cross(p.object_points[c] - a).normalized();
   const int d = farthest([&](const Vec3& m) { return std::abs(normal.dot(m - a)); });
   for (int extra : {b, c, d})
@@ -63,9 +62,11 @@ std::array<int, 3> choose_triple(const Normalized& p, double tolerance) {
     for (size_t j = i + 1; j < pool.size(); ++j)
       for (size_t k = j + 1; k < pool.size(); ++k) {
         const int u = pool[i], v = pool[j], w = pool[k];
-        const double shape = geometry::collinearity(p.object_points[u], p.object_points[v], p.object_points[w]);
         const double spread = std::abs(p.bearings[u].dot(p.bearings[v].cross(p.bearings[w])));
-        if (shape <= tolerance || spread <= tolerance) continue;
+        // shape is at most sqrt(3) / 2 (equilateral), so a spread below the best score cannot win.
+        if (spread <= tolerance || spread <= best_score) continue;
+        const double shape = geometry::collinearity(p.object_points[u], p.object_points[v], p.object_points[w]);
+        if (shape <= tolerance) continue;
         if (shape * spread > best_score) {
           best_score = shape * spread;
           best = {std::min({u, v, w}), u + v + w - std::min({u, v, w}) - std::max({u, v, w}), std::max({u, v, w})};
@@ -292,25 +293,22 @@ Outcome<LeastSquaresSolution> least_squares_route(const Normalized& p, const Opt
     starts.push_back(linear.value);
     if (const auto twin = linear::planar_ambiguity_twin(p, linear.value)) starts.push_back(*twin);
   } else {
-    for (const Candidate& c : triple_candidates(p, choose_triple(p, options.tolerance), options.tolerance, configuration))
-      if (c.det > 0) starts.push_back(c.pose);
+    // Only the rotations are starts, so the fast P3P serves: no classification, no reflections.
+    const std::array<int, 3> triple = choose_triple(p, options.tolerance);
+    P3PPoses poses;
+    if (p3p_poses({p.object_points[triple[0]], p.object_points[triple[1]], p.object_points[triple[2]]},
+                  {p.rays[triple[0]], p.rays[triple[1]], p.rays[triple[2]]}, poses) == Status::ok)
+      for (int k = 0; k < poses.count; ++k) starts.push_back({poses.R[k], poses.t[k]});
     if (starts.empty() && p.n >= 6)
       if (const Outcome<Pose> dlt = linear::solve_dlt(p); dlt.ok()) starts.push_back(dlt.value);
   }
   // Refining every start on every point is what the exact route spends its time on; the start with
   // the lowest reprojection cost is almost always in the basin of the best minimum, so it alone is.
-  const Pose* best = nullptr;
-  double best_cost = std::numeric_limits<double>::infinity();
-  for (const Pose& start : starts)
-    if (const double cost = refine::reprojection_cost(p, start); !best || cost < best_cost) {
-      best = &start;
-      best_cost = cost;
-    }
-  std::vector<LeastSquaresSolution> found = best ? refine::least_squares(p, {*best}) : std::vector<LeastSquaresSolution>{};
-  if (found.empty())
+  const std::optional<LeastSquaresSolution> found = refine::least_squares_from_best_start(p, starts);
+  if (!found)
     return O::failure(Status::degenerate_configuration,
                       "no pose to refine, or its refinement did not converge in front of the camera");
-  return O{found.front(), {}};
+  return O{*found, {}};
 }
 
 Outcome<Result> solve_pnp(const Normalized& p, const Options& options, Result result) {
