@@ -3,7 +3,13 @@
 // The maths is Section 5.1's, as in p3p_depth_ratio.hpp: the depth-ratio quartic E in the shifted
 // unknown z = y2 - 1 (built there from q_ij = |b_i - b_j|^2 so that small, distant triangles keep
 // their digits), y3 from (C1), or near case (ii) from the quadratic (C2), each candidate polished
-// by Newton's method on (2.1), the pose by (3.5) (the triangle frames of Fig. 1: no SVD).
+// by Newton's method on (2.1), the pose by (3.5) (the triangle frames of Fig. 1: no SVD), with
+// the frames' normalizations moved to the object side, once per problem.
+//
+// The time is in chains of dependent divisions and square roots (about 4 ns each on the bench
+// machine), so the code avoids them where a product serves: a reciprocal reused, x1 and y3 from one
+// division, the residual test multiplied out, Halley's cube root (two divisions, not Newton's
+// eight), no division or root per pose.
 //
 // Why Ferrari: a quartic from a companion-matrix eigensolver (what solve_distances uses, being
 // backward stable in every case) costs some microseconds; Ferrari's closed form through the
