@@ -427,3 +427,29 @@ TEST_CASE("refine: least_squares_from_best_start refines the start that fits bes
     CHECK(!refine::least_squares_from_best_start(p, {starts[0]}).has_value());
   }
 }
+
+TEST_CASE("refine: square pixels without skew (the closed-form passes) reach the general product's minimum", "[refine]") {
+  // fy = fx (1 + 1e-12) takes the general J^T J; the minimum moves by about 1e-12, far below the
+  // tolerances, so a wrong J^T r shows as a different minimum, and a wrong J^T J as more iterations
+  // (Gauss-Newton's quadratic convergence on exact data needs the right one).
+  Rng rng(std::string("refine: square pixels"));
+  for (const int n : {6, 40, 300})
+    for (const double sigma : {0.0, 1.0}) {
+    const Scene s = scene_in_front(rng, n);
+    Problem problem = image_of(s, ImageKind::pixels, rng, sigma);
+    problem.intrinsics.fy = problem.intrinsics.fx;
+    problem.intrinsics.skew = 0;
+    const Normalized square = require_ok(normalize(problem));
+    problem.intrinsics.fy = problem.intrinsics.fx * (1 + 1e-12);
+    const Normalized general = require_ok(normalize(problem));
+    const Pose start = perturb(s.truth, rng, 0.05, 0.05);
+    const refine::Refined a = refine::refine_pose(square, start), b = refine::refine_pose(general, start);
+    INFO("n = " << n << ", sigma = " << sigma);
+    REQUIRE(a.converged);
+    REQUIRE(b.converged);
+    CHECK(rotation_error(a.pose.R, b.pose.R) <= 1e-9);
+    CHECK(translation_error(a.pose, b.pose) <= 1e-9);
+    if (sigma > 0) assert_near(a.cost, b.cost, 1e-9 * b.cost, "cost");
+    CHECK(a.iterations <= b.iterations);
+  }
+}

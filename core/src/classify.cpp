@@ -55,23 +55,47 @@ double collinearity_from_distances(const Eigen::MatrixXd& d) {
 // but for rounding, and its entries keep the small singular values to full precision, which the
 // scatter's eigenvalues would lose to eps times the largest. The two smaller directions are read
 // from their 2 x 2 block, as they mix where they are close (nearly collinear points); mixing with
-// the largest changes it only to second order.
+// the largest changes it only to second order. The scatter and the mean come from one pass, about
+// M_0: S = sum (m - M_0)(m - M_0)^T - n (mean - M_0)(mean - M_0)^T, which loses at most n eps of
+// the largest eigenvalue to cancellation; V needs no more, as G is formed about the mean itself.
 Vec3 centred_singular_values(const std::vector<Vec3>& M) {
-  Vec3 mean = Vec3::Zero();
-  for (const Vec3& m : M) mean += m;
-  mean /= static_cast<double>(M.size());
-  Mat3 S = Mat3::Zero();
-  for (const Vec3& m : M) S.noalias() += (m - mean) * (m - mean).transpose();
-  const Mat3 V = Eigen::SelfAdjointEigenSolver<Mat3>(S).eigenvectors().rowwise().reverse();  // largest first
-  Mat3 G = Mat3::Zero();
+  const Vec3 origin = M[0];
+  Vec3 sum = Vec3::Zero();
+  double s00 = 0, s01 = 0, s02 = 0, s11 = 0, s12 = 0, s22 = 0;  // the upper triangle about M_0
   for (const Vec3& m : M) {
-    const Vec3 q = V.transpose() * (m - mean);
-    G.noalias() += q * q.transpose();
+    const Vec3 d = m - origin;
+    sum += d;
+    s00 += d.x() * d.x();
+    s01 += d.x() * d.y();
+    s02 += d.x() * d.z();
+    s11 += d.y() * d.y();
+    s12 += d.y() * d.z();
+    s22 += d.z() * d.z();
   }
-  const double a = G(1, 1), b = G(1, 2), d = G(2, 2);
+  const double n = static_cast<double>(M.size());
+  const Vec3 offset = sum / n;
+  const Vec3 mean = origin + offset;
+  Mat3 S;
+  S << s00, s01, s02, s01, s11, s12, s02, s12, s22;
+  S.noalias() -= n * offset * offset.transpose();
+  const Eigen::SelfAdjointEigenSolver<Mat3> eigen(S);
+  const Vec3 lambda = eigen.eigenvalues().reverse();  // largest first
+  // Well away from a line or a plane the eigenvalues are accurate enough: their rounding, at most
+  // 3 n eps lambda_0 (the trace's), is then within 1e-10 of the smallest; no second pass.
+  const double rounding = 3 * n * std::numeric_limits<double>::epsilon() * lambda[0];
+  if (rounding <= 1e-10 * lambda[2]) return lambda.cwiseSqrt();
+  const Mat3 Vt = eigen.eigenvectors().rowwise().reverse().transpose();
+  double g00 = 0, a = 0, b = 0, d = 0;  // the entries of G that are read: (0, 0) and the 2 x 2 block
+  for (const Vec3& m : M) {
+    const Vec3 q = Vt * (m - mean);
+    g00 += q.x() * q.x();
+    a += q.y() * q.y();
+    b += q.y() * q.z();
+    d += q.z() * q.z();
+  }
   const double larger = 0.5 * (a + d) + std::hypot(0.5 * (a - d), b);
   const double smaller = larger > 0 ? std::max(0.0, (a * d - b * b) / larger) : 0;
-  return Vec3(std::sqrt(G(0, 0)), std::sqrt(larger), std::sqrt(smaller));
+  return Vec3(std::sqrt(g00), std::sqrt(larger), std::sqrt(smaller));
 }
 
 // A near-degeneracy: record its condition number; past 1 / sqrt(eps) half the digits are gone.

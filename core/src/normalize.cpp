@@ -97,10 +97,12 @@ Outcome<Normalized> detail::normalize_rays(const Problem& problem, const Options
         return O::failure(Status::not_finite, std::string("intrinsics.") + names[i] + " is not finite");
     if (!(K.fx > 0)) return O::failure(Status::invalid_intrinsics, "intrinsics.fx is " + number(K.fx) + "; it must be positive");
     if (!(K.fy > 0)) return O::failure(Status::invalid_intrinsics, "intrinsics.fy is " + number(K.fy) + "; it must be positive");
+    // m = K^-1 (u, v, 1): K is upper triangular, so back-substitute, by the reciprocals (a division
+    // per point costs more than the rest of the loop).
+    const double inverse_fx = 1 / K.fx, inverse_fy = 1 / K.fy;
     for (size_t i = 0; i < n; ++i) {
-      // m = K^-1 (u, v, 1): K is upper triangular, so back-substitute.
-      const double y = (problem.image_points[i].y() - K.cy) / K.fy;
-      const double x = (problem.image_points[i].x() - K.cx - K.skew * y) / K.fx;
+      const double y = (problem.image_points[i].y() - K.cy) * inverse_fy;
+      const double x = (problem.image_points[i].x() - K.cx - K.skew * y) * inverse_fx;
       out.rays[i] = Vec3(x, y, 1.0);
     }
   } else if (problem.image_kind == ImageKind::normalized) {

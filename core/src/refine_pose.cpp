@@ -187,6 +187,7 @@ struct Model {
   double scale = 1;                                 // object size, for the step and merge tests
   double unit = 1;                                  // size of a residual: max(fx, fy) in pixels
   double rounding = 0;                              // n (kRounding unit)^2: a cost that is rounding
+  double isotropic = 0;                             // images with A^T A = isotropic I (> 0), else 0
   std::vector<Vec2> observed;                       // pixels, normalized: m_i on the plane z = 1
 };
 
@@ -210,9 +211,10 @@ Model make_model(const Normalized& p) {
     if (const double size = std::sqrt(size2); size > 0 && std::isfinite(size)) m.scale = size;
   }
   m.rounding = m.n * (kRounding * m.unit) * (kRounding * m.unit);
+  if (m.kind != ImageKind::bearings && m.A(0, 1) == 0 && m.A(0, 0) == m.A(1, 1)) m.isotropic = m.A(0, 0) * m.A(0, 0);
   if (m.kind != ImageKind::bearings) {
     m.observed.resize(n);
-    for (size_t i = 0; i < n; ++i) m.observed[i] = p.rays[i].head<2>() / p.rays[i].z();
+    for (size_t i = 0; i < n; ++i) m.observed[i] = p.rays[i].head<2>() * (1 / p.rays[i].z());  // z is 1 from normalize
   }
   return m;
 }
@@ -240,46 +242,67 @@ struct Sample {
   Points points() const { return {index.data(), count}; }
 };
 
-using Jacobian = Eigen::Matrix<double, 2, 6>;
+// The Jacobian of a point's two residuals in (w, dt), row by row.
+struct Rows {
+  double j0[6], j1[6];
+};
+
+// The bearing residual of point i at camera point X and, with kJacobian, its Jacobian. Returns false
+// at the optical centre, where the point has no residual.
+template <bool kJacobian>
+bool bearing_residual(const Model& m, int i, const Vec3& X, Vec2& r, Rows& J) {
+  const double rho = X.norm();
+  if (!(rho > 0) || !std::isfinite(rho)) return false;
+  const Vec3 f = X / rho;
+  const Vec3& b = m.p->bearings[i];
+  const Mat23 E = tangent_basis(b);
+  const Vec2 s = E * f;  // |s| = sin(theta)
+  const double h2 = 0.5 * (1 + b.dot(f));
+  if (!(h2 > 1e-12)) {  // within 2e-6 rad of the antipode: |r| = 2, and no pull either way
+    const double sn = s.norm();
+    r = sn > 0 ? Vec2((2 / sn) * s) : Vec2(2, 0);
+    if (kJacobian) J = Rows{};
+    return true;
+  }
+  const double h = std::sqrt(h2);
+  r = s / h;
+  if (!kJacobian) return true;
+  // d(s / h) / df = E / h - s b^T / (4 h^3), and df / dX = (I - f f^T) / rho.
+  const Mat23 dr_df = E / h - (s * b.transpose()) / (4 * h * h2);
+  const Mat23 B = dr_df * ((Mat3::Identity() - f * f.transpose()) / rho);
+  double* rows[2] = {J.j0, J.j1};
+  for (int k = 0; k < 2; ++k) {  // dX = w x X + dt
+    const Vec3 dw = X.cross(B.row(k).transpose());
+    for (int c = 0; c < 3; ++c) {
+      rows[k][c] = dw[c];
+      rows[k][3 + c] = B(k, c);
+    }
+  }
+  return true;
+}
 
 // The residual r of point i at camera point X and, with kJacobian, its Jacobian in (w, dt). Returns
 // false when the point has no residual (behind the camera, or at the optical centre for bearings).
+// Inline and in plain doubles for images: this is most of a pass's time.
 template <bool kJacobian>
-bool point_residual(const Model& m, int i, const Vec3& X, Vec2& r, Jacobian& J) {
-  if (m.kind == ImageKind::bearings) {
-    const double rho = X.norm();
-    if (!(rho > 0) || !std::isfinite(rho)) return false;
-    const Vec3 f = X / rho;
-    const Vec3& b = m.p->bearings[i];
-    const Mat23 E = tangent_basis(b);
-    const Vec2 s = E * f;  // |s| = sin(theta)
-    const double h2 = 0.5 * (1 + b.dot(f));
-    if (!(h2 > 1e-12)) {  // within 2e-6 rad of the antipode: |r| = 2, and no pull either way
-      const double sn = s.norm();
-      r = sn > 0 ? Vec2((2 / sn) * s) : Vec2(2, 0);
-      if (kJacobian) J.setZero();
-      return true;
-    }
-    const double h = std::sqrt(h2);
-    r = s / h;
-    if (!kJacobian) return true;
-    // d(s / h) / df = E / h - s b^T / (4 h^3), and df / dX = (I - f f^T) / rho.
-    const Mat23 dr_df = E / h - (s * b.transpose()) / (4 * h * h2);
-    const Mat23 B = dr_df * ((Mat3::Identity() - f * f.transpose()) / rho);
-    for (int k = 0; k < 2; ++k) J.row(k) << X.cross(B.row(k).transpose()).transpose(), B.row(k);  // dX = w x X + dt
-    return true;
-  }
+inline bool point_residual(const Model& m, int i, const Vec3& X, Vec2& r, Rows& J) {
+  if (m.kind == ImageKind::bearings) return bearing_residual<kJacobian>(m, i, X, r, J);
   const double z = X.z();
   if (!(z > 0)) return false;
   const double inverse_z = 1 / z;
   const double u = X.x() * inverse_z, v = X.y() * inverse_z;
-  r = m.A * Vec2(u - m.observed[i].x(), v - m.observed[i].y());
+  const double a = m.A(0, 0), skew = m.A(0, 1), c = m.A(1, 1);  // A is upper triangular
+  const double eu = u - m.observed[i].x(), ev = v - m.observed[i].y();
+  r = Vec2(a * eu + skew * ev, c * ev);
   if (kJacobian) {
+    // A times the interaction matrix.
     const double uv = u * v;
-    J << -uv, 1 + u * u, -v, inverse_z, 0, -u * inverse_z,  //
-        -(1 + v * v), uv, u, 0, inverse_z, -v * inverse_z;
-    J.row(0) = m.A(0, 0) * J.row(0) + m.A(0, 1) * J.row(1);  // A is upper triangular
-    J.row(1) *= m.A(1, 1);
+    const double L0[6] = {-uv, 1 + u * u, -v, inverse_z, 0, -u * inverse_z};
+    const double L1[6] = {-(1 + v * v), uv, u, 0, inverse_z, -v * inverse_z};
+    for (int k = 0; k < 6; ++k) {
+      J.j0[k] = a * L0[k] + skew * L1[k];
+      J.j1[k] = c * L1[k];
+    }
   }
   return true;
 }
@@ -294,42 +317,130 @@ struct Pass {
   int worst = -1;         // the point with the largest ray angle (Need::residual)
 };
 
+// evaluate's gradient and Hessian passes for images with A^T A = c I (normalized points, or pixels
+// with fx = fy and no skew), in closed form: with e = (u, v) - m_i on the plane z = 1 and L0, L1 the
+// interaction matrix's rows, r^T r = c e^T e, J^T r = c L^T e and J^T J = c (L0^T L0 + L1^T L1), whose
+// 21 entries, with rho = u^2 + v^2 and q = 1 / z, are
+//   (w, w)   [u^2 v^2 + (1 + v^2)^2, -u v (2 + rho), -u; ., (1 + u^2)^2 + u^2 v^2, -v; ., ., rho]
+//   (w, dt)  [-u v q, -(1 + v^2) q, v q (1 + rho); (1 + u^2) q, u v q, -u q (1 + rho); -v q, u q, 0]
+//   (dt, dt) [q^2, 0, -u q^2; ., q^2, -v q^2; ., ., rho q^2]
+// so a point costs 17 sums instead of the 21 products of pairs of J's 12 entries.
+template <bool kHessian>
+Pass isotropic_pass(const Model& m, Points points, const Mat3& R, const Vec3& t) {
+  double sum = 0, g0 = 0, g1 = 0, g2 = 0, g3 = 0, g4 = 0, g5 = 0;
+  double ww00 = 0, ww01 = 0, ww11 = 0, su = 0, sv = 0, srho = 0;  // the (w, w) block's sums
+  double uvq = 0, q_1vv = 0, q_1uu = 0, vq_1rho = 0, uq_1rho = 0, sqv = 0, squ = 0;
+  double qq = 0, uqq = 0, vqq = 0, rhoqq = 0;
+  int invalid = 0;
+  for (int k = 0; k < points.count; ++k) {
+    const int i = points[k];
+    const Vec3 X = R * m.p->object_points[i] + t;
+    if (!(X.z() > 0)) {
+      ++invalid;
+      continue;
+    }
+    const double q = 1 / X.z();
+    const double u = X.x() * q, v = X.y() * q;
+    const double eu = u - m.observed[i].x(), ev = v - m.observed[i].y();
+    sum += eu * eu + ev * ev;
+    const double uu = u * u, vv = v * v, uv = u * v, rho = uu + vv;
+    const double one_uu = 1 + uu, one_vv = 1 + vv, uq = u * q, vq = v * q;
+    g0 -= uv * eu + one_vv * ev;
+    g1 += one_uu * eu + uv * ev;
+    g2 += u * ev - v * eu;
+    g3 += q * eu;
+    g4 += q * ev;
+    g5 -= uq * eu + vq * ev;
+    if constexpr (kHessian) {
+      const double one_rho = 1 + rho;
+      ww00 += uv * uv + one_vv * one_vv;
+      ww01 += uv * (1 + one_rho);
+      ww11 += one_uu * one_uu + uv * uv;
+      su += u;
+      sv += v;
+      srho += rho;
+      uvq += uv * q;
+      q_1vv += one_vv * q;
+      q_1uu += one_uu * q;
+      vq_1rho += vq * one_rho;
+      uq_1rho += uq * one_rho;
+      sqv += vq;
+      squ += uq;
+      qq += q * q;
+      uqq += uq * q;
+      vqq += vq * q;
+      rhoqq += rho * (q * q);
+    }
+  }
+  const double c = m.isotropic;
+  Pass out;
+  out.cost = {invalid, c * sum};
+  out.g << c * g0, c * g1, c * g2, c * g3, c * g4, c * g5;
+  if constexpr (kHessian) {
+    out.H << ww00, -ww01, -su, -uvq, -q_1vv, vq_1rho,  //
+        -ww01, ww11, -sv, q_1uu, uvq, -uq_1rho,        //
+        -su, -sv, srho, -sqv, squ, 0,                  //
+        -uvq, q_1uu, -sqv, qq, 0, -uqq,                //
+        -q_1vv, uvq, squ, 0, qq, -vqq,                 //
+        vq_1rho, -uq_1rho, 0, -uqq, -vqq, rhoqq;
+    out.H *= c;
+  }
+  return out;
+}
+
 template <Need kNeed>
 Pass evaluate(const Model& m, Points points, const Mat3& R, const Vec3& t) {
   constexpr bool kJacobian = kNeed == Need::gradient || kNeed == Need::hessian;
+  if constexpr (kJacobian)
+    if (m.isotropic > 0) return isotropic_pass<kNeed == Need::hessian>(m, points, R, t);
   Pass out;
-  double worst_key = -1;
+  double worst_num = -1, worst_den = 1;  // the largest key so far, as a fraction
+  // Plain local sums, J^T J's upper triangle column by column: the compiler keeps them out of
+  // memory that the loop's loads could alias.
+  double sum = 0, g[6] = {}, H[21] = {};
+  int invalid = 0;
   Vec2 r;
-  Jacobian J;
+  Rows J;
   for (int k = 0; k < points.count; ++k) {
     const int i = points[k];
     const Vec3 X = R * m.p->object_points[i] + t;
     if constexpr (kNeed == Need::residual) {
-      // Orders the angles as atan2 does, without one: sin^2 from the cross product, the side from
-      // the dot product; a NaN stays the worst.
+      // Orders the angles as atan2 does, without one: the key sin^2 = |m x X|^2 / d forwards and
+      // 2 - sin^2 backwards, d = |m|^2 |X|^2, compared as fractions num / d without a division; a
+      // NaN stays the worst.
       const Vec3& ray = m.p->rays[i];
-      const double d = ray.squaredNorm() * X.squaredNorm();
-      const double sin2 = d > 0 ? ray.cross(X).squaredNorm() / d : 0;
-      const double key = ray.dot(X) >= 0 ? sin2 : 2 - sin2;
-      if (key > worst_key || std::isnan(key)) {
-        worst_key = key;
+      double d = ray.squaredNorm() * X.squaredNorm();
+      const double cross2 = ray.cross(X).squaredNorm();
+      double num = ray.dot(X) >= 0 ? cross2 : 2 * d - cross2;
+      if (!(d > 0) && !std::isnan(d)) num = 0, d = 1;  // m or X zero: the key 0
+      if (num * worst_den > worst_num * d || std::isnan(num)) {
+        worst_num = num;
+        worst_den = d;
         out.worst = i;
       }
     }
     if (!point_residual<kJacobian>(m, i, X, r, J)) {
-      ++out.cost.invalid;
+      ++invalid;
       continue;
     }
-    out.cost.sum += r.squaredNorm();
+    sum += r.x() * r.x() + r.y() * r.y();
     if constexpr (kJacobian) {
-      out.g.noalias() += J.transpose() * r;
-      // The upper triangle only: the accumulation is most of a pass's time.
-      if constexpr (kNeed == Need::hessian)
+      for (int a = 0; a < 6; ++a) g[a] += J.j0[a] * r.x() + J.j1[a] * r.y();
+      if constexpr (kNeed == Need::hessian) {
+        int e = 0;
         for (int b = 0; b < 6; ++b)
-          for (int a = 0; a <= b; ++a) out.H(a, b) += J(0, a) * J(0, b) + J(1, a) * J(1, b);
+          for (int a = 0; a <= b; ++a, ++e) H[e] += J.j0[a] * J.j0[b] + J.j1[a] * J.j1[b];
+      }
     }
   }
-  if constexpr (kNeed == Need::hessian) out.H = out.H.selfadjointView<Eigen::Upper>();
+  out.cost = {invalid, sum};
+  if constexpr (kJacobian)
+    for (int a = 0; a < 6; ++a) out.g[a] = g[a];
+  if constexpr (kNeed == Need::hessian) {
+    int e = 0;
+    for (int b = 0; b < 6; ++b)
+      for (int a = 0; a <= b; ++a, ++e) out.H(a, b) = out.H(b, a) = H[e];
+  }
   return out;
 }
 
