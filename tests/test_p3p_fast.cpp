@@ -199,6 +199,40 @@ TEST_CASE("fast P3P: near-degenerate configurations", "[p3p_fast]") {
   }
 }
 
+TEST_CASE("fast P3P and solve: every pose is a rotation, also for nearly collinear points", "[p3p_fast]") {
+  // The fast pose (P G) is a rotation only as far as the distances are precise; past 1e-14 it must
+  // give way to Gram-Schmidt frames, and those must be orthogonalized twice: once leaves e1.e2 at
+  // eps / collinearity (R^T R - I reached 0.6 at collinearity 1e-6 with P G alone, 2e-6 at 1e-8
+  // with single Gram-Schmidt).
+  Rng rng("fast P3P: rotations");
+  const auto orthonormality = [](const Mat3& R) { return (R.transpose() * R - Mat3::Identity()).cwiseAbs().maxCoeff(); };
+  double worst_fast = 0, worst_solve = 0;
+  int poses = 0;
+  for (double collinearity : {1e-1, 1e-2, 1e-4, 1e-6, 1e-8}) {
+    for (int k = 0; k < 200; ++k) {
+      const Mat3 R = rng.rotation();
+      const Vec3 t(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(4, 8));
+      const std::array<Vec3, 3> M{Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(rng.uniform(-0.9, 0.9), collinearity, 0)};
+      const std::array<Vec3, 3> b{R * M[0] + t, R * M[1] + t, R * M[2] + t};
+      const P3PPoses fast = fast_poses(M, b);
+      INFO("collinearity " << collinearity << ", problem " << k);
+      CHECK(fast.count >= 1);
+      for (int i = 0; i < fast.count; ++i) worst_fast = std::max(worst_fast, orthonormality(fast.R[i]));
+      poses += fast.count;
+      const Result r = require_ok(solve(bearing_problem(M, b)));
+      for (const PoseSolution& s : r.rotation.solutions) worst_solve = std::max(worst_solve, orthonormality(s.R));
+    }
+  }
+  for (int k = 0; k < 2000; ++k) {
+    const P3PSample s = lambda_twist_sample(rng);
+    const P3PPoses fast = fast_poses(s.object_points, s.rays);
+    for (int i = 0; i < fast.count; ++i) worst_fast = std::max(worst_fast, orthonormality(fast.R[i]));
+  }
+  CHECK(poses >= 1000);
+  CHECK(worst_fast <= 1e-13);
+  CHECK(worst_solve <= 1e-13);
+}
+
 TEST_CASE("fast P3P: bad input is refused before any work", "[p3p_fast]") {
   const std::array<Vec3, 3> M{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)};
   const std::array<Vec3, 3> b{Vec3(0, 0, 1), Vec3(0.1, 0, 1), Vec3(0, 0.1, 1)};

@@ -26,7 +26,10 @@ inline bool triangle_frame(const Eigen::Vector3d& p1, const Eigen::Vector3d& p2,
   const double la = a.norm();
   if (!(la > 0)) return false;
   const Eigen::Vector3d e1 = a / la;
-  const Eigen::Vector3d b_perp = b - e1.dot(b) * e1;
+  // Gram-Schmidt twice: once leaves e1.e2 at eps |b| / |b_perp|, which for a thin triangle is far
+  // from orthogonal; a second pass brings it to eps ("twice is enough").
+  Eigen::Vector3d b_perp = b - e1.dot(b) * e1;
+  b_perp -= e1.dot(b_perp) * e1;
   const double lb = b_perp.norm();
   if (!(lb > 64 * std::numeric_limits<double>::epsilon() * std::max(la, b.norm()))) return false;
   frame.col(0) = e1;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "geometry.hpp"
 #include "p3p_depth_ratio.hpp"
 #include "pnpkit/pnpkit.hpp"
 
@@ -21,6 +22,8 @@ constexpr double kCoincident = 1e-7;
 // (m3.u)^2 / |u|^2 above this: the angle between ray 3 and u is at least 6 degrees from 90, well
 // away from (C1)'s 0/0 at case (ii); what digits the quotient loses, the polish on (2.1) restores.
 constexpr double kFarFromCaseII = 1e-2;
+// How far from a rotation the fast pose may be (relative): beyond it, Gram-Schmidt frames.
+constexpr double kOrthonormal = 1e-14, kOrthonormal2 = kOrthonormal * kOrthonormal;
 
 // Gathers the candidates of one problem; every add returns false when the fast route should give
 // the problem up.
@@ -144,34 +147,50 @@ namespace {
 // with P_k the camera triangle's same vectors: the triangles are congruent, so |P_k| = |O_k|.
 // Precomputing G = diag(1 / |O_k|^2) O^T once per problem leaves each pose 3 products and a 3x3
 // multiply: no square root and no division, which is where Gram-Schmidt per pose spent its time.
+// R is a rotation only as far as P's columns have O's lengths and stay orthogonal; where the
+// distances are less precise than that (a thin triangle, the danger cylinder, a distant triangle),
+// the pose is built from Gram-Schmidt frames instead, which are orthonormal whatever the error.
 struct ObjectFrame {
-  Vec3 m1;
+  const std::array<Vec3, 3>* M = nullptr;
   Mat3 G;
-  double inverse_d12_squared;
+  double inverse_d12_squared = 0, inverse_c_perp_squared = 0;
 
   // false when the triangle is collinear to rounding (the frame would be noise).
-  bool set(const std::array<Vec3, 3>& M, const Vec3& a, const Vec3& c) {
+  bool set(const std::array<Vec3, 3>& points, const Vec3& a, const Vec3& c) {
     const double a2 = a.squaredNorm();
     inverse_d12_squared = 1 / a2;
-    const Vec3 c_perp = c - (a.dot(c) * inverse_d12_squared) * a, n = a.cross(c);
+    Vec3 c_perp = c - (a.dot(c) * inverse_d12_squared) * a;
+    c_perp -= (a.dot(c_perp) * inverse_d12_squared) * a;  // twice, as in geometry::triangle_frame
+    const Vec3 n = a.cross(c);
     const double c_perp2 = c_perp.squaredNorm(), n2 = n.squaredNorm();
     if (!(n2 > 0) || !std::isfinite(n2)) return false;
-    m1 = M[0];
+    M = &points;
+    inverse_c_perp_squared = 1 / c_perp2;
     G.row(0) = a.transpose() * inverse_d12_squared;
-    G.row(1) = c_perp.transpose() * (1 / c_perp2);
+    G.row(1) = c_perp.transpose() * inverse_c_perp_squared;
     G.row(2) = n.transpose() * (1 / n2);
     return true;
   }
 
-  // The pose that carries M_i to X_i b_i.
-  void motion(const std::array<Vec3, 3>& b, const Eigen::Vector3d& X, Mat3& R, Vec3& t) const {
-    const Vec3 p1 = X[0] * b[0], a = X[1] * b[1] - p1, c = X[2] * b[2] - p1;
+  // The pose that carries M_i to X_i b_i; false when the camera triangle is collinear to rounding.
+  bool motion(const std::array<Vec3, 3>& b, const Eigen::Vector3d& X, Mat3& R, Vec3& t) const {
+    const std::array<Vec3, 3>& m = *M;
+    const Vec3 p1 = X[0] * b[0], p2 = X[1] * b[1], p3 = X[2] * b[2], a = p2 - p1, c = p3 - p1;
     Mat3 P;
     P.col(0) = a;
     P.col(1) = c - (a.dot(c) * inverse_d12_squared) * a;
-    P.col(2) = a.cross(c);
-    R.noalias() = P * G;
-    t = p1 - R * m1;
+    const double a2 = a.squaredNorm(), c_perp2 = P.col(1).squaredNorm(), ac = a.dot(P.col(1));
+    using p3p::kOrthonormal, p3p::kOrthonormal2;
+    if (std::abs(a2 * inverse_d12_squared - 1) <= kOrthonormal &&
+        std::abs(c_perp2 * inverse_c_perp_squared - 1) <= kOrthonormal && ac * ac <= kOrthonormal2 * a2 * c_perp2) {
+      P.col(2) = a.cross(c);
+      R.noalias() = P * G;
+      t = p1 - R * m[0];
+      return true;
+    }
+    Mat3 object_frame;
+    return geometry::triangle_frame(m[0], m[1], m[2], object_frame) &&
+           geometry::triangle_motion(object_frame, m[0], p1, p2, p3, R, t);
   }
 };
 
@@ -212,8 +231,8 @@ Status p3p_poses(const std::array<Vec3, 3>& M, const std::array<Vec3, 3>& m, P3P
   // solve()'s order: by X1, then X2, then X3 (insertion sort: at most 4).
   for (int i = 1; i < X.count; ++i)
     for (int j = i; j > 0 && p3p::lexicographic_less(X.X[j], X.X[j - 1]); --j) std::swap(X.X[j], X.X[j - 1]);
-  for (int i = 0; i < X.count; ++i) object.motion(b, X.X[i], poses.R[i], poses.t[i]);
-  poses.count = X.count;
+  for (int i = 0; i < X.count; ++i)
+    if (object.motion(b, X.X[i], poses.R[poses.count], poses.t[poses.count])) ++poses.count;
   return Status::ok;
 }
 
