@@ -25,7 +25,11 @@ pnpkit_bench(pnpkit_bench_pnp_noisy pnp_noisy_accuracy.cpp)
 # solve's time against SQPnP and EPnP (n = 10, 100, 1000), on the same terms.
 pnpkit_bench(pnpkit_bench_ransac ransac_vs_opencv.cpp)
 pnpkit_bench(pnpkit_bench_pnp_speed pnp_speed.cpp)
-foreach(name pnpkit_bench_pnp_noisy pnpkit_bench_ransac pnpkit_bench_pnp_speed)
+# The numerical stress report: accuracy, found and incorrect poses, ill-conditioning flags and
+# condition numbers near each degeneracy (the families of tests/configurations.hpp), against
+# OpenCV's solveP3P and solvePnP when OpenCV is found.
+pnpkit_bench(pnpkit_bench_stress stress_report.cpp)
+foreach(name pnpkit_bench_pnp_noisy pnpkit_bench_ransac pnpkit_bench_pnp_speed pnpkit_bench_stress)
   if(OpenCV_FOUND)
     target_include_directories(${name} SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
     target_link_libraries(${name} PRIVATE opencv_core opencv_calib3d)

@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <iterator>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -20,11 +22,11 @@ namespace pnpkit::testing {
 // The angle between two vectors (radians), accurate near 0 and pi.
 inline double angle_of(const Vec3& a, const Vec3& b) { return std::atan2(a.cross(b).norm(), a.dot(b)); }
 
-// Largest angle between m_i and R M_i + t, recomputed from the input.
+// Largest angle between m_i and R M_i + t, recomputed from the input (any n).
 template <class Points, class Rays>
 double max_ray_angle(const Points& M, const Rays& m, const Mat3& R, const Vec3& t) {
   double worst = 0;
-  for (size_t i = 0; i < 3; ++i) {
+  for (size_t i = 0; i < std::size(M); ++i) {
     const double a = angle_of(m[i], R * M[i] + t);
     if (std::isnan(a)) return a;
     worst = std::max(worst, a);
@@ -208,6 +210,295 @@ inline std::string describe_scene(const P3PScene& s) {
      << "; true X = " << describe(s.X);
   return os.str();
 }
+
+// --- The numerical stress suite (tests/test_stress.cpp, bench/stress_report.cpp) ------------------
+// Families of configurations, each at a chosen distance from a degeneracy, with their truth.
+
+// A problem of any n with its truth: the camera X_cam = R M + t, and the bearings R M_i + t, each
+// scaled by a random positive factor.
+struct StressScene {
+  std::vector<Vec3> M;
+  Pose truth;
+  std::vector<Vec3> bearings;
+};
+
+// The orientation of a camera at O whose optical axis (z) points at target, with a random roll.
+inline Mat3 looking_at(Rng& rng, const Vec3& O, const Vec3& target) {
+  const Vec3 z = (target - O).normalized();
+  Vec3 x;
+  do { x = rng.unit_vector(); } while (std::abs(x.dot(z)) > 0.9);
+  x = (x - x.dot(z) * z).normalized();
+  Mat3 R;  // rows: the camera axes in the object frame
+  R.row(0) = x;
+  R.row(1) = z.cross(x);
+  R.row(2) = z;
+  return R;
+}
+
+inline StressScene scene_at(Rng& rng, std::vector<Vec3> M, const Mat3& R, const Vec3& O) {
+  StressScene s{std::move(M), {R, -R * O}, {}};
+  for (const Vec3& p : s.M) s.bearings.push_back(rng.uniform(0.2, 5) * (R * (p - O)));
+  return s;
+}
+
+inline Vec3 centroid(const std::vector<Vec3>& M) {
+  Vec3 c = Vec3::Zero();
+  for (const Vec3& p : M) c += p;
+  return c / static_cast<double>(M.size());
+}
+
+// The scene as pnpkit's input: bearings, which may point backwards.
+inline Problem bearing_problem(const StressScene& s) {
+  Problem p;
+  p.image_kind = ImageKind::bearings;
+  p.object_points = s.M;
+  p.bearings = s.bearings;
+  return p;
+}
+
+// Every point in front of the camera: the scene also has normalized image points (x/z, y/z).
+inline bool in_front(const StressScene& s) {
+  for (const Vec3& b : s.bearings)
+    if (!(b.z() > 0)) return false;
+  return true;
+}
+
+inline std::vector<Vec2> normalized_image_points(const StressScene& s) {
+  std::vector<Vec2> u;
+  for (const Vec3& b : s.bearings) u.emplace_back(b.x() / b.z(), b.y() / b.z());
+  return u;
+}
+
+inline std::string describe_scene(const StressScene& s) {
+  std::ostringstream os;
+  for (size_t i = 0; i < s.M.size(); ++i) os << "M" << i + 1 << " = " << describe(s.M[i]) << ", m" << i + 1 << " = " << describe(s.bearings[i]) << "\n";
+  os.precision(17);
+  os << "true R =\n" << s.truth.R << "\ntrue t = " << describe(s.truth.t);
+  return os.str();
+}
+
+// A unit vector orthogonal to the unit vector d, at random.
+inline Vec3 random_orthogonal(Rng& rng, const Vec3& d) {
+  Vec3 w;
+  do { w = rng.unit_vector(); w -= w.dot(d) * d; } while (w.norm() < 0.1);
+  return w.normalized();
+}
+
+enum class Stress {
+  danger_cylinder,   // O at relative distance p from the cylinder through the circumcircle (p 0: on it)
+  case_ii,           // tan of the angle between ray OM3 and the plane perpendicular to M1M2
+  case_iii,          // angle between ray OM3 and the normal of OM1, OM2
+  case_iv,           // on case (iii); angle between M1M2 and the plane perpendicular to OM1
+  collinear,         // P3P: 2 area / longest side^2 of the triangle
+  collinear_n,       // n = 5: distance of each point from a line, over the points' extent
+  coplanar_fourth,   // P4P: height of M4 over the plane M1M2M3, over the longest side
+  field_of_view,     // the largest angle between two rays (degrees), every point in front
+  both_hemispheres,  // the same, the rays on both sides of the image plane
+  scale,             // P3P: every coordinate (object and camera) multiplied by p
+  scale_n,           // n = 6: the same
+  distance,          // P3P: the camera's distance from the object, over the object's size
+  distance_n,        // n = 6: the same
+  right_angle,       // opencv#4854: the square ABCD, right angle at B, D lifted off the plane by p
+};
+
+struct StressFamily {
+  Stress kind;
+  const char* name;
+  int n;
+  const char* parameter;
+  std::vector<double> parameters;  // from far to near the degeneracy, where there is one
+  bool ill_conditioned_limit;      // the problem's conditioning degrades towards the last parameter
+};
+
+inline const std::vector<StressFamily>& stress_families() {
+  const std::vector<double> near{1e-2, 1e-4, 1e-6, 1e-8, 1e-10, 0};
+  const std::vector<double> near_positive{1e-2, 1e-4, 1e-6, 1e-8, 1e-10};
+  static const std::vector<StressFamily> families{
+      {Stress::danger_cylinder, "danger cylinder", 3, "relative distance", near, true},
+      {Stress::case_ii, "case (ii)", 3, "angle off", near, false},
+      {Stress::case_iii, "case (iii)", 3, "angle off", near, false},
+      {Stress::case_iv, "case (iv)", 3, "angle off", near, false},
+      {Stress::collinear, "nearly collinear", 3, "collinearity", near_positive, true},
+      {Stress::collinear_n, "nearly collinear n=5", 5, "collinearity", near_positive, true},
+      {Stress::coplanar_fourth, "nearly coplanar M4", 4, "height", near, true},
+      {Stress::field_of_view, "field of view", 3, "degrees", {60, 120, 150, 170, 179}, false},
+      {Stress::both_hemispheres, "both hemispheres", 3, "degrees", {90, 120, 150, 170, 179}, false},
+      {Stress::scale, "scale", 3, "scale", {1e-6, 1e-3, 1, 1e3, 1e6}, false},
+      {Stress::scale_n, "scale n=6", 6, "scale", {1e-6, 1e-3, 1, 1e3, 1e6}, false},
+      {Stress::distance, "distance", 3, "distance/size", {1, 1e2, 1e4, 1e6}, true},
+      {Stress::distance_n, "distance n=6", 6, "distance/size", {1, 1e2, 1e4, 1e6}, true},
+      {Stress::right_angle, "right angle (cv#4854)", 4, "height of D", {0.5, 1e-3, 1e-6, 0}, true},
+  };
+  return families;
+}
+
+namespace detail {
+
+// Three rays, two of them at angle spread apart and the third between, at distances in [1, 10]
+// from O; around the camera's z axis, or its x axis when behind: then the first is in front of
+// the image plane and the second behind it.
+inline std::vector<Vec3> spread_points(Rng& rng, double spread, bool behind, const Mat3& R, const Vec3& O) {
+  const double half = spread / 2, azimuth = rng.uniform(0.25, 0.75) * M_PI;
+  const auto ray = [&](double polar, double phi) {
+    const Vec3 v(std::sin(polar) * std::cos(phi), std::sin(polar) * std::sin(phi), std::cos(polar));
+    return behind ? Vec3(v.z(), v.x(), v.y()) : v;  // the axis on x: v.y() is then the z component
+  };
+  const std::array<Vec3, 3> b{ray(half, azimuth), ray(half, azimuth + M_PI), ray(rng.uniform(0, half), rng.uniform(0, 2 * M_PI))};
+  std::vector<Vec3> M;
+  for (const Vec3& v : b) M.push_back(O + R.transpose() * (rng.uniform(1, 10) * v));
+  return M;
+}
+
+inline std::vector<Vec3> random_points(Rng& rng, int n) {
+  std::vector<Vec3> M(n);
+  for (Vec3& p : M) p = Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+  return M;
+}
+
+// The largest distance between two of the points.
+inline double extent(const std::vector<Vec3>& M) {
+  double e = 0;
+  for (const Vec3& a : M)
+    for (const Vec3& b : M) e = std::max(e, (a - b).norm());
+  return e;
+}
+
+// A camera at distance in [lo, hi] times the points' extent from their centroid, in a random
+// direction at least 17 degrees off the unit vector avoid (the points' line or plane normal, or 0).
+inline StressScene distant_camera(Rng& rng, std::vector<Vec3> M, double lo, double hi, const Vec3& avoid, bool off_plane) {
+  const Vec3 c = centroid(M);
+  Vec3 k;
+  do { k = rng.unit_vector(); } while (off_plane ? std::abs(k.dot(avoid)) < 0.3 : std::abs(k.dot(avoid)) > 0.95);
+  const Vec3 O = c + rng.uniform(lo, hi) * extent(M) * k;
+  const Mat3 R = looking_at(rng, O, c);
+  return scene_at(rng, std::move(M), R, O);
+}
+
+inline StressScene stress_candidate(Rng& rng, Stress kind, double p) {
+  switch (kind) {
+    case Stress::danger_cylinder: {
+      const std::array<Vec3, 3> T = random_triangle(rng, rng.uniform(0, 1) < 0.5);
+      const Vec3 C = circumcentre(T), n = unit_normal(T), u = (T[0] - C).normalized(), v = n.cross(u);
+      const double rho = (T[0] - C).norm(), phi = rng.uniform(0, 2 * M_PI);
+      const Vec3 O = C + rho * (1 + p) * (std::cos(phi) * u + std::sin(phi) * v) + rho * rng.uniform(0.5, 2) * n;
+      std::vector<Vec3> M(T.begin(), T.end());
+      return scene_at(rng, M, looking_at(rng, O, centroid(M)), O);
+    }
+    case Stress::case_ii: {
+      const std::array<Vec3, 3> T = random_triangle(rng, rng.uniform(0, 1) < 0.5);
+      const Vec3 e = (T[1] - T[0]).normalized(), a = random_orthogonal(rng, e), b = e.cross(a);
+      Vec3 O;
+      do { O = T[2] + rng.uniform(-4, 4) * a + rng.uniform(-4, 4) * b; } while (std::abs(unit_normal(T).dot(O - T[0])) < 0.3);
+      O += p * (T[2] - O).norm() * e;
+      std::vector<Vec3> M(T.begin(), T.end());
+      return scene_at(rng, M, looking_at(rng, O, centroid(M)), O);
+    }
+    case Stress::case_iii:
+    case Stress::case_iv: {
+      const Vec3 O(rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-2, 2));
+      const Vec3 u1 = rng.unit_vector();
+      std::vector<Vec3> M(3);
+      M[0] = O + rng.uniform(0.5, 4) * u1;
+      if (kind == Stress::case_iv) {
+        const Vec3 v = random_orthogonal(rng, u1);
+        M[1] = M[0] + rng.uniform(0.5, 4) * (std::cos(p) * v + std::sin(p) * u1);
+      } else {
+        do { M[1] = O + rng.uniform(0.5, 4) * rng.unit_vector(); } while (std::sin(angle_of(M[0] - O, M[1] - O)) < 0.2);
+      }
+      const Vec3 n = (M[0] - O).cross(M[1] - O).normalized();
+      const Vec3 dir = kind == Stress::case_iii ? Vec3(std::cos(p) * n + std::sin(p) * random_orthogonal(rng, n)) : n;
+      M[2] = O + rng.uniform(0.5, 4) * dir;
+      return scene_at(rng, M, looking_at(rng, O, centroid(M)), O);
+    }
+    case Stress::collinear:
+    case Stress::collinear_n: {
+      const Vec3 c(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)), d = rng.unit_vector();
+      const double L = rng.uniform(1, 2);
+      std::vector<Vec3> M{c - L * d, c + L * d};
+      for (int i = 2; i < (kind == Stress::collinear ? 3 : 5); ++i)
+        M.push_back(c + rng.uniform(-0.6, 0.6) * L * d + p * 2 * L * random_orthogonal(rng, d));
+      if (kind == Stress::collinear_n)
+        for (int i = 0; i < 2; ++i) M[i] += p * 2 * L * random_orthogonal(rng, d);
+      return distant_camera(rng, M, 1.5, 4, d, false);
+    }
+    case Stress::coplanar_fourth: {
+      const std::array<Vec3, 3> T = random_triangle(rng, rng.uniform(0, 1) < 0.5);
+      const Vec3 w(rng.uniform(0.2, 1), rng.uniform(0.2, 1), rng.uniform(0.2, 1));
+      std::vector<Vec3> M(T.begin(), T.end());
+      M.push_back((w[0] * T[0] + w[1] * T[1] + w[2] * T[2]) / w.sum() + p * extent(M) * unit_normal(T));
+      return distant_camera(rng, M, 1.5, 4, unit_normal(T), true);
+    }
+    case Stress::field_of_view:
+    case Stress::both_hemispheres: {
+      const Mat3 R = rng.rotation();
+      const Vec3 O(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+      return scene_at(rng, spread_points(rng, p * M_PI / 180, kind == Stress::both_hemispheres, R, O), R, O);
+    }
+    case Stress::scale:
+    case Stress::scale_n: {
+      StressScene s = distant_camera(rng, random_points(rng, kind == Stress::scale ? 3 : 6), 1, 3, Vec3::Zero(), false);
+      for (Vec3& m : s.M) m *= p;
+      s.truth.t *= p;
+      for (Vec3& b : s.bearings) b *= p;
+      return s;
+    }
+    case Stress::distance:
+    case Stress::distance_n:
+      return distant_camera(rng, random_points(rng, kind == Stress::distance ? 3 : 6), p, p, Vec3::Zero(), false);
+    case Stress::right_angle:
+      return distant_camera(rng, {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, p)}, 1.5, 4, Vec3::UnitZ(), true);
+  }
+  return {};
+}
+
+}  // namespace detail
+
+// A configuration of the family at parameter p. Every point is in front of the camera except in
+// both_hemispheres, so that image-point solvers get the same problems; degenerate triangles that
+// the random draw can give (flatter than 0.05 where the family does not ask for it) are redrawn.
+inline StressScene stress_scene(Rng& rng, Stress kind, double p) {
+  const bool flat_allowed = kind == Stress::collinear || kind == Stress::collinear_n;
+  for (;;) {
+    StressScene s = detail::stress_candidate(rng, kind, p);
+    if (kind != Stress::both_hemispheres && !in_front(s)) continue;
+    if (!flat_allowed && flatness({s.M[0], s.M[1], s.M[2]}) < 0.05) continue;
+    return s;
+  }
+}
+
+// The rounding in recomputing the ray angles of (R, t): R M_i + t carries an absolute error of a few
+// eps (|M_i| + |t|), which turns its direction by that over |R M_i + t|, a lot where the optical
+// centre nearly coincides with a point.
+template <class Points>
+double ray_angle_rounding(const Points& M, const Mat3& R, const Vec3& t) {
+  double worst = 0;
+  for (const Vec3& p : M) worst = std::max(worst, (p.norm() + t.norm()) / (R * p + t).norm());
+  return 8 * std::numeric_limits<double>::epsilon() * worst;
+}
+
+// How one solver's poses for a scene compare with its truth. A pose is incorrect when its largest
+// ray angle exceeds bound (beyond the rounding in recomputing it) or its R is not a rotation to
+// bound; the truth is found when a pose is within found_bound of its rotation (p3p_speed's
+// measures).
+struct PoseTally {
+  static constexpr double found_bound = 1e-6;
+  int count = 0;
+  int incorrect = 0;
+  double best_rotation_error = INFINITY;
+  double worst_residual = 0;
+  double worst_orthogonality = 0;  // the largest entry of R^T R - I
+
+  void add(const StressScene& s, const Mat3& R, const Vec3& t, double bound) {
+    ++count;
+    const double residual = max_ray_angle(s.M, s.bearings, R, t);
+    const double orthogonality = (R.transpose() * R - Mat3::Identity()).cwiseAbs().maxCoeff();
+    worst_residual = std::isnan(residual) ? residual : std::max(worst_residual, residual);
+    worst_orthogonality = std::isnan(orthogonality) ? orthogonality : std::max(worst_orthogonality, orthogonality);
+    incorrect += !(residual <= bound + ray_angle_rounding(s.M, R, t)) || !(orthogonality <= bound) || !(R.determinant() > 0);
+    best_rotation_error = std::min(best_rotation_error, rotation_error(R, s.truth.R));
+  }
+  bool found() const { return best_rotation_error < found_bound; }
+};
 
 }  // namespace pnpkit::testing
 
