@@ -239,7 +239,7 @@ TEST_CASE("stress: on and near case (ii)", "[stress]") { run_family(Stress::case
 TEST_CASE("stress: on and near case (iii)", "[stress]") { run_family(Stress::case_iii); }
 TEST_CASE("stress: on and near case (iv)", "[stress]") { run_family(Stress::case_iv); }
 TEST_CASE("stress: nearly collinear P3P", "[stress]") {
-  run_family(Stress::collinear, {&Cell::twin_incorrect, &Cell::unflagged_loss, &Cell::fast_incorrect});
+  run_family(Stress::collinear, {&Cell::twin_incorrect, &Cell::unflagged_loss});
 }
 TEST_CASE("stress: nearly collinear, n = 5", "[stress]") { run_family(Stress::collinear_n, {&Cell::unflagged_loss}); }
 TEST_CASE("stress: a nearly coplanar fourth point", "[stress]") { run_family(Stress::coplanar_fourth); }
@@ -277,9 +277,4 @@ TEST_CASE("stress, known broken: an imprecise P3P pose from nearly collinear poi
 }
 TEST_CASE("stress, known broken: an imprecise pose from 5 nearly collinear points is flagged", "[stress][!shouldfail]") {
   run_known_broken(Stress::collinear_n, &Cell::unflagged_loss);
-}
-// p3p_poses() forms R = P G from the triangles' frames without orthonormalizing: for nearly
-// collinear points G is ill-conditioned, and R is far from a rotation (R^T R - I up to 1 at 1e-8).
-TEST_CASE("stress, known broken: p3p_poses() gives rotations for nearly collinear points", "[stress][!shouldfail]") {
-  run_known_broken(Stress::collinear, &Cell::fast_incorrect);
 }
