@@ -2,8 +2,9 @@
 # Every benchmark in one command: install what they need (scripts/install-deps.sh, plus Debian's
 # libopencv-dev, which only the benches' comparisons use), build build-bench (Release, benches on)
 # and the wasm, then run the P3P speed bench, RANSAC and the n-point solve against OpenCV, the
-# solution-count atlas, the numerical stress report and the wasm-vs-native P3P bench. Each prints its table; the JSON summaries
-# and every table's text go to bench/results/ (one NAME.json and NAME.txt per bench, overwritten).
+# solution-count atlas, the numerical stress report and the wasm-vs-native P3P bench. Each prints
+# its table; the JSON summaries and every table's text go to bench/results/ (one NAME.json and
+# NAME.txt per bench, overwritten).
 # Usage: scripts/bench.sh [--quick]   (--quick: smaller problem counts, a smoke run of the same benches)
 set -euo pipefail
 cd "$(dirname "$0")/.."
