@@ -239,7 +239,7 @@ TEST_CASE("stress: on and near case (ii)", "[stress]") { run_family(Stress::case
 TEST_CASE("stress: on and near case (iii)", "[stress]") { run_family(Stress::case_iii); }
 TEST_CASE("stress: on and near case (iv)", "[stress]") { run_family(Stress::case_iv); }
 TEST_CASE("stress: nearly collinear P3P", "[stress]") {
-  run_family(Stress::collinear, {&Cell::twin_incorrect, &Cell::unflagged_loss});
+  run_family(Stress::collinear, {&Cell::unflagged_loss});
 }
 TEST_CASE("stress: nearly collinear, n = 5", "[stress]") { run_family(Stress::collinear_n, {&Cell::unflagged_loss}); }
 TEST_CASE("stress: a nearly coplanar fourth point", "[stress]") { run_family(Stress::coplanar_fourth); }
@@ -262,12 +262,6 @@ TEST_CASE("stress, known broken: a truth lost near the danger cylinder is flagge
 TEST_CASE("stress, known broken: p3p_poses() finds the truth near the danger cylinder where solve() does",
           "[stress][!shouldfail]") {
   run_known_broken(Stress::danger_cylinder, &Cell::fast_lost);
-}
-// solve() keeps a rotation when it fits within tolerance, and its reflection across M1M2M3 (Def 3)
-// without that test: rounding in the reflection can take it past tolerance.
-TEST_CASE("stress, known broken: solve()'s Def 3 reflections of nearly collinear points fit to its tolerance",
-          "[stress][!shouldfail]") {
-  run_known_broken(Stress::collinear, &Cell::twin_incorrect);
 }
 // Nearly collinear points: the pose's error grows about as eps / collinearity^2 (the bench's
 // medians: 2e-9 at 1e-4, 1e-5 at 1e-6), the condition number (of (2.1), and 1 / collinearity)

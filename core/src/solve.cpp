@@ -51,16 +51,19 @@ Outcome<Result> solve_p3p(const Normalized& p, const Options& options, Result re
       const Outcome<Pose> pose = pose_from_depths(p.object_points, p.rays, depths_from_distances(p.rays, X_all));
       if (!pose.ok()) return O::failure(Status::internal_error, "pose recovery failed: " + pose.error.message);
       const PoseSolution rotation = detail::make_pose(p, pose.value, +1, options.tolerance);
-      // The same solution under every definition: keep it only where its pose fits the rays too.
-      if (!(rotation.residual <= options.tolerance)) {
+      // Theorem 1: every Def 2 solution has a Def 3 twin, its reflection across M1M2M3.
+      PoseSolution twin = detail::make_pose(p, mirror_pose(triangle, pose.value), -1, options.tolerance);
+      // The same solution under every definition: keep it only where its pose and its twin fit the
+      // rays too (rounding in the reflection can take a pose that just fits past the tolerance, and
+      // the Def 3 set must not hold half a pair). Whether Def 3 is asked for does not change this.
+      if (!(rotation.residual <= options.tolerance) || !(twin.residual <= options.tolerance)) {
         ++dropped;
         continue;
       }
       if (options.rotation) result.rotation.solutions.push_back(rotation);
       if (options.orthogonal) {
-        // Theorem 1: every Def 2 solution has a Def 3 twin, its reflection across M1M2M3.
         const int index = result.orthogonal.count();
-        PoseSolution original = rotation, twin = detail::make_pose(p, mirror_pose(triangle, pose.value), -1, options.tolerance);
+        PoseSolution original = rotation;
         original.mirror_of = index + 1;
         twin.mirror_of = index;
         result.orthogonal.solutions.push_back(original);
