@@ -136,7 +136,9 @@ TEST_CASE("solve_least_squares: the classification's spreads are the centred poi
         // Not at the boundary, where rounding may decide either way.
         if (std::abs(line_spread / 1e-9 - 1) > 0.01 && std::abs(plane_spread / 1e-9 - 1) > 0.01)
           CHECK(c.points == expected);
+        // Near a line the pose loses digits as 1 / spread^2 (classify.cpp), near a plane as 1 / spread.
         if (c.points == PointConfiguration::general)
-          CHECK(c.condition_number == Approx(1 / std::min(sv[1] / sv[0], sv[2] / sv[0])).epsilon(1e-6));
+          CHECK(c.condition_number ==
+                Approx(std::max(1 / (line_spread * line_spread), 1 / plane_spread)).epsilon(1e-6));
       }
 }

@@ -17,8 +17,6 @@
 // - the truth is found in every problem of the cells away from a degeneracy, by both solvers;
 // - p3p_poses() finds the truth wherever solve() finds it to full precision (it claims solve()'s
 //   poses).
-// Promises that do not hold yet are the [!shouldfail] cases at the end: each fails now, with its
-// reproducer, and passes (so that the tag must go) once the library keeps the promise.
 #include <algorithm>
 #include <cstdio>
 #include <iterator>
@@ -192,12 +190,8 @@ const Promise kPromises[] = {
     {&Cell::fast_lost, "p3p_poses() finds the truth where solve() finds it precisely"},
 };
 
-const char* promise_text(Broken Cell::*broken) {
-  return std::find_if(std::begin(kPromises), std::end(kPromises), [&](const Promise& p) { return p.broken == broken; })->what;
-}
-
-// Every promise but the known broken ones, which the [!shouldfail] cases check instead.
-void run_family(Stress kind, const std::vector<Broken Cell::*>& known_broken = {}) {
+// Every promise, over the family's cells.
+void run_family(Stress kind) {
   const StressFamily& family = family_of(kind);
   double previous = 0;
   for (size_t j = 0; j < family.parameters.size(); ++j) {
@@ -205,9 +199,7 @@ void run_family(Stress kind, const std::vector<Broken Cell::*>& known_broken = {
     const Cell cell = run_cell(family, p);
     INFO(family.name << " at " << family.parameter << " " << parameter_text(p) << ": truth found by solve() in " << cell.found
                      << " and by p3p_poses() in " << cell.fast_found << " of " << kSamples);
-    for (const Promise& promise : kPromises)
-      if (std::find(known_broken.begin(), known_broken.end(), promise.broken) == known_broken.end())
-        check_none(cell.*promise.broken, promise.what);
+    for (const Promise& promise : kPromises) check_none(cell.*promise.broken, promise.what);
     // Away from the degeneracy (the first two cells, or everywhere in a family without one) the
     // truth is always found (by p3p_poses() too, as fast_lost checks).
     if (j < 2 || !family.ill_conditioned_limit) CHECK(cell.found == kSamples);
@@ -220,28 +212,14 @@ void run_family(Stress kind, const std::vector<Broken Cell::*>& known_broken = {
   }
 }
 
-// One promise that does not hold yet, over the family's cells: fails while any cell breaks it.
-void run_known_broken(Stress kind, Broken Cell::*promise) {
-  const StressFamily& family = family_of(kind);
-  for (double p : family.parameters) {
-    const Cell cell = run_cell(family, p);
-    INFO(family.name << " at " << family.parameter << " " << parameter_text(p));
-    check_none(cell.*promise, promise_text(promise));
-  }
-}
-
 }  // namespace
 
-TEST_CASE("stress: near the danger cylinder", "[stress]") {
-  run_family(Stress::danger_cylinder, {&Cell::unflagged_loss, &Cell::fast_lost});
-}
+TEST_CASE("stress: near the danger cylinder", "[stress]") { run_family(Stress::danger_cylinder); }
 TEST_CASE("stress: on and near case (ii)", "[stress]") { run_family(Stress::case_ii); }
 TEST_CASE("stress: on and near case (iii)", "[stress]") { run_family(Stress::case_iii); }
 TEST_CASE("stress: on and near case (iv)", "[stress]") { run_family(Stress::case_iv); }
-TEST_CASE("stress: nearly collinear P3P", "[stress]") {
-  run_family(Stress::collinear, {&Cell::unflagged_loss});
-}
-TEST_CASE("stress: nearly collinear, n = 5", "[stress]") { run_family(Stress::collinear_n, {&Cell::unflagged_loss}); }
+TEST_CASE("stress: nearly collinear P3P", "[stress]") { run_family(Stress::collinear); }
+TEST_CASE("stress: nearly collinear, n = 5", "[stress]") { run_family(Stress::collinear_n); }
 TEST_CASE("stress: a nearly coplanar fourth point", "[stress]") { run_family(Stress::coplanar_fourth); }
 TEST_CASE("stress: fields of view up to 179 degrees", "[stress]") { run_family(Stress::field_of_view); }
 TEST_CASE("stress: rays in both hemispheres", "[stress]") { run_family(Stress::both_hemispheres); }
@@ -251,24 +229,4 @@ TEST_CASE("stress: cameras up to 1e6 times the object's size away, P3P", "[stres
 TEST_CASE("stress: cameras up to 1e6 times the object's size away, n = 6", "[stress]") { run_family(Stress::distance_n); }
 TEST_CASE("stress: the right-angle square of opencv#4854, D lifted off its plane", "[stress]") {
   run_family(Stress::right_angle);
-}
-
-// Known broken (issue 6's stress report). Near the danger cylinder the pair of solutions that
-// merges there can vanish to rounding, truth included, and the condition number is then that of
-// the other solutions: a lost truth, unflagged.
-TEST_CASE("stress, known broken: a truth lost near the danger cylinder is flagged", "[stress][!shouldfail]") {
-  run_known_broken(Stress::danger_cylinder, &Cell::unflagged_loss);
-}
-TEST_CASE("stress, known broken: p3p_poses() finds the truth near the danger cylinder where solve() does",
-          "[stress][!shouldfail]") {
-  run_known_broken(Stress::danger_cylinder, &Cell::fast_lost);
-}
-// Nearly collinear points: the pose's error grows about as eps / collinearity^2 (the bench's
-// medians: 2e-9 at 1e-4, 1e-5 at 1e-6), the condition number (of (2.1), and 1 / collinearity)
-// as 1 / collinearity, and the flag comes at 1.5e-8.
-TEST_CASE("stress, known broken: an imprecise P3P pose from nearly collinear points is flagged", "[stress][!shouldfail]") {
-  run_known_broken(Stress::collinear, &Cell::unflagged_loss);
-}
-TEST_CASE("stress, known broken: an imprecise pose from 5 nearly collinear points is flagged", "[stress][!shouldfail]") {
-  run_known_broken(Stress::collinear_n, &Cell::unflagged_loss);
 }

@@ -98,6 +98,12 @@ Vec3 centred_singular_values(const std::vector<Vec3>& M) {
   return Vec3(std::sqrt(g00), std::sqrt(larger), std::sqrt(smaller));
 }
 
+// How a pose degrades as the points approach a line, at relative spread s off it: the distances
+// lose digits as 1 / s, and the rotation about the line, fixed by offsets of relative size s, loses
+// as many again (the stress suite measures pose errors of eps / s^2 on the P3P and n-point routes).
+// Distances alone (a distance problem) degrade as 1 / s only.
+double pose_condition(double spread) { return 1 / (spread * spread); }
+
 // A near-degeneracy: record its condition number; past 1 / sqrt(eps) half the digits are gone.
 void note_condition(Configuration& c, double condition, const char* what) {
   c.condition_number = std::max(c.condition_number, condition);
@@ -124,7 +130,7 @@ void classify_points(const Normalized& p, double tol, Configuration& c) {
         "line, and the optical centres fill a circle around it (Theorem 6).");
     return;
   }
-  note_condition(c, 1 / line_spread, "nearly collinear");
+  note_condition(c, pose_condition(line_spread), "nearly collinear");
   if (plane_spread <= tol) {
     c.points = PointConfiguration::coplanar;
     c.notes.push_back(
@@ -167,7 +173,7 @@ Configuration classify(const Normalized& p, const Options& options) {
     const double measure = p.has_points
                                ? geometry::collinearity(p.object_points[0], p.object_points[1], p.object_points[2])
                                : collinearity_from_distances(p.distances);
-    if (measure > tol) note_condition(c, 1 / measure, "nearly collinear");
+    if (measure > tol) note_condition(c, p.has_points ? pose_condition(measure) : 1 / measure, "nearly collinear");
     if (measure < -tol) {
       c.notes.push_back("The distances d12, d13, d23 violate the triangle inequality: no three points have them.");
     } else if (std::abs(measure) <= tol) {

@@ -82,6 +82,13 @@ Polished polish_distances(const TripleData& q, Eigen::Vector3d X, int max_iterat
   const double rounding_error = invertible ? inverse.cwiseAbs().rowwise().sum().maxCoeff() * floor : std::sqrt(floor);
   if (!(best.error_estimate < kUnknown)) best.error_estimate = 0;
   best.error_estimate = std::max(best.error_estimate, std::isfinite(rounding_error) ? rounding_error : std::sqrt(floor));
+  // Both first-order estimates blow up near a double solution, where J is near singular and a
+  // Newton step from an iterate that already fits can be the size of the triangle. There the
+  // equations (quadratics, second derivatives O(1)) bound the error to second order instead:
+  // |f| ~ |dX|^2, so dX ~ sqrt(|f|). Without this cap two distinct solutions near the danger
+  // cylinder passed for one, and the true one was lost.
+  const double second_order = 4 * std::sqrt(std::max(floor, best.residual * d_max * d_max));
+  best.error_estimate = std::min(best.error_estimate, second_order);
   return best;
 }
 
@@ -107,12 +114,16 @@ bool sparse_newton_step(const TripleData& q, const Eigen::Vector3d& X, Eigen::Ve
 }  // namespace
 
 bool newton_polish(const TripleData& q, Eigen::Vector3d& X, int max_steps, double tolerance) {
-  for (int it = 0; it < max_steps; ++it) {
+  bool converged = false;
+  for (int it = 0; it < max_steps && !converged; ++it) {
     Eigen::Vector3d step;
     if (!sparse_newton_step(q, X, step)) break;
     X -= step;
-    if (step.cwiseAbs().maxCoeff() <= 1e-10 * X.cwiseAbs().maxCoeff()) break;
+    converged = step.cwiseAbs().maxCoeff() <= 1e-10 * X.cwiseAbs().maxCoeff();
   }
+  // Slow convergence means a near-singular J (the danger cylinder): X may fit (2.1) and still be
+  // off by sqrt(tolerance), so the caller is told to hand the problem to the exact route.
+  if (!converged) return false;
   // relative_residual(q, X) <= tolerance, without its three divisions.
   const Eigen::Vector3d r = equations(q, X);
   return std::abs(r[0]) <= tolerance * (q.d12 * q.d12) && std::abs(r[1]) <= tolerance * (q.d13 * q.d13) &&

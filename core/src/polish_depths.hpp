@@ -43,7 +43,8 @@ struct Polished {
   Eigen::Vector3d X;      // the iterate with the smallest residual
   double residual;        // its relative_residual
   double error_estimate;  // forward-error estimate: the last Newton step, or the rounding floor
-                          // amplified by |J^-1|, whichever is larger
+                          // amplified by |J^-1|, whichever is larger, capped by the second-order
+                          // bound sqrt(|f|) that holds near a double solution
 };
 
 // Newton steps from X until the step is at rounding level (at most max_iterations). Starts far
@@ -52,8 +53,8 @@ Polished polish_distances(const TripleData& data, Eigen::Vector3d X, int max_ite
 
 // The fast path's polish: at most max_steps Newton steps on X in place, stopping after a step below
 // 1e-10 |X| (quadratic convergence leaves rounding-level error after it), without
-// polish_distances' best-iterate bookkeeping and error estimate. True when the final X has a
-// relative_residual within tolerance (NaN is not).
+// polish_distances' best-iterate bookkeeping and error estimate. True when a step fell below that
+// bound and the final X has a relative_residual within tolerance (NaN is not).
 bool newton_polish(const TripleData& data, Eigen::Vector3d& X, int max_steps, double tolerance);
 
 }  // namespace pnpkit::p3p
