@@ -216,10 +216,18 @@ TEST_CASE("fast P3P and solve: every pose is a rotation, also for nearly colline
       const std::array<Vec3, 3> b{R * M[0] + t, R * M[1] + t, R * M[2] + t};
       const P3PPoses fast = fast_poses(M, b);
       INFO("collinearity " << collinearity << ", problem " << k);
-      CHECK(fast.count >= 1);
+      const Result r = require_ok(solve(bearing_problem(M, b)));
+      // At 1e-8 the poses lose most digits (eps / collinearity^2), solve() flags the problem, and
+      // which poses still fit the rays to 1e-9 is up to rounding: each route keeps only those.
+      if (collinearity >= 1e-6) {
+        CHECK(fast.count >= 1);
+        CHECK(fast.count == r.rotation.count());
+      } else {
+        CHECK(r.configuration.ill_conditioned);
+      }
+      for (int i = 0; i < fast.count; ++i) CHECK(max_ray_angle(M, b, fast.R[i], fast.t[i]) <= 2e-9);
       for (int i = 0; i < fast.count; ++i) worst_fast = std::max(worst_fast, orthonormality(fast.R[i]));
       poses += fast.count;
-      const Result r = require_ok(solve(bearing_problem(M, b)));
       for (const PoseSolution& s : r.rotation.solutions) worst_solve = std::max(worst_solve, orthonormality(s.R));
     }
   }
@@ -286,4 +294,60 @@ TEST_CASE("fast P3P: pnp_p3p_batch equals pnp_p3p, on 1 and 2 threads", "[p3p_fa
   CHECK(pnp_p3p_batch(0, nullptr, nullptr, nullptr, nullptr, nullptr, 0) == PNP_OK);
   CHECK(pnp_p3p_batch(1, nullptr, m.data(), R1.data(), t1.data(), c1.data(), 0) == PNP_ERR_NULL_POINTER);
   CHECK(pnp_p3p_batch(3, M.data(), m.data(), R1.data(), t1.data(), c1.data(), 0) == PNP_OK);
+}
+
+TEST_CASE("fast P3P: triangles scaled to 2^+-330 give the same poses, scaled, with no overflow", "[p3p_fast]") {
+  // Squared lengths of such triangles overflow or underflow (their fourth powers certainly do); the
+  // fast route solves them about M1 at size 1, which a power of 2 keeps exact.
+  Rng rng("fast P3P: extreme scales");
+  int compared = 0;
+  for (int k = 0; k < 200; ++k) {
+    const P3PSample s = lambda_twist_sample(rng);
+    P3PPoses reference;
+    if (p3p_poses(s.object_points, s.rays, reference) != Status::ok || reference.count == 0) continue;
+    for (const int exponent : {330, -330, 600, -600}) {
+      const double scale = std::ldexp(1.0, exponent);
+      std::array<Vec3, 3> M = s.object_points, b = s.rays;
+      for (int i = 0; i < 3; ++i) M[i] *= scale;
+      // The rays scaled too: their squared lengths leave double's range as well.
+      for (int i = 0; i < 3; ++i) b[i] *= scale;
+      P3PPoses scaled;
+      INFO("problem " << k << ", scale 2^" << exponent);
+      REQUIRE(p3p_poses(M, b, scaled) == Status::ok);
+      REQUIRE(scaled.count == reference.count);
+      for (int j = 0; j < reference.count; ++j) {
+        CHECK(rotation_error(scaled.R[j], reference.R[j]) <= 1e-9);
+        CHECK((scaled.t[j] / scale - reference.t[j]).norm() <= 1e-9 * std::max(1.0, reference.t[j].norm()));
+      }
+      ++compared;
+    }
+  }
+  CHECK(compared >= 600);
+}
+
+TEST_CASE("fast P3P: every pose fits its rays, also for slivers just above the collinearity tolerance", "[p3p_fast]") {
+  // Triangles whose collinearity is a few times the 1e-9 tolerance: the distances lose most of their
+  // digits, and a pose that no longer fits a ray to 1e-9 is dropped, never reported (fuzzing found
+  // poses 2 rad off a ray here before the fit was checked).
+  Rng rng("fast P3P: slivers");
+  int problems = 0;
+  for (const double collinearity : {1.5e-9, 3e-9, 1e-8, 1e-7}) {
+    for (int k = 0; k < 300; ++k) {
+      const Mat3 R = rng.rotation();
+      const Vec3 t(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(2, 20));
+      const double x = rng.uniform(-3, 3);
+      const std::array<Vec3, 3> M{Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(x, collinearity * 2 * std::max(1.0, std::abs(x)), 0)};
+      const std::array<Vec3, 3> b{R * M[0] + t, R * M[1] + t, R * M[2] + t};
+      P3PPoses fast;
+      const Status status = p3p_poses(M, b, fast);
+      INFO("collinearity " << collinearity << ", problem " << k << ", status " << status_name(status));
+      CHECK((status == Status::ok || status == Status::degenerate_configuration));
+      for (int i = 0; i < fast.count; ++i) {
+        CHECK(max_ray_angle(M, b, fast.R[i], fast.t[i]) <= 2e-9);
+        CHECK((fast.R[i].transpose() * fast.R[i] - Mat3::Identity()).cwiseAbs().maxCoeff() <= 1e-13);
+      }
+      problems += status == Status::ok;
+    }
+  }
+  CHECK(problems >= 1000);
 }

@@ -194,24 +194,92 @@ struct ObjectFrame {
   }
 };
 
+// Every ray fits its point within the tolerance solve() holds its poses to (the ray-angle residual),
+// as sines, without a root: |b x v| <= tol |v| with v in front of the camera.
+bool fits_rays(const std::array<Vec3, 3>& M, const std::array<Vec3, 3>& b, const Mat3& R, const Vec3& t) {
+  const double tol2 = p3p::kTolerance * p3p::kTolerance;
+  for (int i = 0; i < 3; ++i) {
+    const Vec3 v = R * M[i] + t;
+    if (!(b[i].dot(v) > 0) || !(b[i].cross(v).squaredNorm() <= tol2 * v.squaredNorm())) return false;
+  }
+  return true;
+}
+
+// The poses of X, sorted as solve() sorts them, that fit the rays.
+void poses_from_distances(const ObjectFrame& object, const std::array<Vec3, 3>& M, const std::array<Vec3, 3>& b,
+                          p3p::FastDistances& X, P3PPoses& poses) {
+  // solve()'s order: by X1, then X2, then X3 (insertion sort: at most 4).
+  for (int i = 1; i < X.count; ++i)
+    for (int j = i; j > 0 && p3p::lexicographic_less(X.X[j], X.X[j - 1]); --j) std::swap(X.X[j], X.X[j - 1]);
+  poses.count = 0;
+  for (int i = 0; i < X.count; ++i) {
+    Mat3& R = poses.R[poses.count];
+    Vec3& t = poses.t[poses.count];
+    if (object.motion(b, X.X[i], R, t) && fits_rays(M, b, R, t)) ++poses.count;
+  }
+}
+
+// Coordinates this far from 1 could overflow or underflow the squared checks (up to fourth powers).
+bool well_scaled(double magnitude) { return magnitude > 1e-60 && magnitude < 1e60; }
+
+// The rays at unit length; false for a zero ray. Overflow-safe: a ray whose squared length leaves
+// the range of double is scaled by its largest coordinate first.
+bool unit_bearings(const std::array<Vec3, 3>& m, std::array<Vec3, 3>& b) {
+  for (int i = 0; i < 3; ++i) {
+    double length2 = m[i].squaredNorm();
+    b[i] = m[i];
+    if (!well_scaled(length2)) {
+      const double largest = m[i].cwiseAbs().maxCoeff();
+      if (!(largest > 0)) return false;
+      b[i] = m[i] / largest;
+      length2 = b[i].squaredNorm();
+    }
+    b[i] *= 1 / std::sqrt(length2);
+  }
+  return true;
+}
+
+Status solve_well_scaled(const std::array<Vec3, 3>& M, const std::array<Vec3, 3>& b, P3PPoses& poses) noexcept;
+
 }  // namespace
 
 Status p3p_poses(const std::array<Vec3, 3>& M, const std::array<Vec3, 3>& m, P3PPoses& poses) noexcept {
-  using p3p::kTolerance;
   poses.count = 0;
   for (int i = 0; i < 3; ++i)
     if (!M[i].allFinite() || !m[i].allFinite()) return Status::not_finite;
   std::array<Vec3, 3> b;
-  for (int i = 0; i < 3; ++i) {
-    const double length2 = m[i].squaredNorm();
-    if (!(length2 > 0)) return Status::invalid_input;
-    b[i] = m[i] * (1 / std::sqrt(length2));
+  if (!unit_bearings(m, b)) return Status::invalid_input;
+  const double size = std::max({(M[1] - M[0]).cwiseAbs().maxCoeff(), (M[2] - M[0]).cwiseAbs().maxCoeff(),
+                                (M[2] - M[1]).cwiseAbs().maxCoeff()});
+  const double reach = std::max({M[0].cwiseAbs().maxCoeff(), M[1].cwiseAbs().maxCoeff(), M[2].cwiseAbs().maxCoeff()});
+  if ((well_scaled(size) && reach < 1e60) || !std::isfinite(size) || size == 0) return solve_well_scaled(M, b, poses);
+  // A triangle very large or very small: solved about M1, scaled by a power of 2 (exact) to size 1,
+  // then carried back: R M + t = R (M - M1) + (t' / s - R M1) when R (s (M - M1)) + t' fits.
+  const double s = std::ldexp(1.0, -std::ilogb(size));
+  const std::array<Vec3, 3> local{Vec3::Zero(), s * (M[1] - M[0]), s * (M[2] - M[0])};
+  const Status status = solve_well_scaled(local, b, poses);
+  int kept = 0;
+  for (int i = 0; i < poses.count; ++i) {
+    const Vec3 t = poses.t[i] / s - poses.R[i] * M[0];
+    if (!t.allFinite()) continue;  // a translation beyond double's range
+    poses.R[kept] = poses.R[i];
+    poses.t[kept++] = t;
   }
+  poses.count = kept;
+  return status;
+}
+
+namespace {
+
+Status solve_well_scaled(const std::array<Vec3, 3>& M, const std::array<Vec3, 3>& b, P3PPoses& poses) noexcept {
+  using p3p::kTolerance;
+  poses.count = 0;
   // The checks of classify() and solve(), squared: no square roots.
   const double tol2 = kTolerance * kTolerance;
   const Vec3 a = M[1] - M[0], c = M[2] - M[0];
   const double d12s = a.squaredNorm(), d13s = c.squaredNorm(), d23s = (M[2] - M[1]).squaredNorm();
   const double longest2 = std::max({d12s, d13s, d23s});
+  if (!std::isfinite(longest2)) return Status::not_finite;  // differences beyond double's range
   if (std::min({d12s, d13s, d23s}) <= tol2 * longest2) return Status::coincident_points;
   if (b[0].cross(b[1]).squaredNorm() <= tol2 || b[0].cross(b[2]).squaredNorm() <= tol2 ||
       b[1].cross(b[2]).squaredNorm() <= tol2)
@@ -223,17 +291,20 @@ Status p3p_poses(const std::array<Vec3, 3>& M, const std::array<Vec3, 3>& m, P3P
 
   const p3p::TripleData q = p3p::triple_from_bearings(b, std::sqrt(d12s), std::sqrt(d13s), std::sqrt(d23s));
   p3p::FastDistances X;
-  if (!p3p::fast_distances(q, X)) {
-    const p3p::DistanceSolutions exact = p3p::solve_distances(q, kTolerance);
-    X.count = exact.count;
-    std::copy(exact.X.begin(), exact.X.begin() + exact.count, X.X.begin());
+  const bool fast = p3p::fast_distances(q, X);
+  if (fast) {
+    poses_from_distances(object, M, b, X, poses);
+    if (poses.count == X.count) return Status::ok;
   }
-  // solve()'s order: by X1, then X2, then X3 (insertion sort: at most 4).
-  for (int i = 1; i < X.count; ++i)
-    for (int j = i; j > 0 && p3p::lexicographic_less(X.X[j], X.X[j - 1]); --j) std::swap(X.X[j], X.X[j - 1]);
-  for (int i = 0; i < X.count; ++i)
-    if (object.motion(b, X.X[i], poses.R[poses.count], poses.t[poses.count])) ++poses.count;
+  // The fast route gave the problem up, or one of its poses does not fit: the exact route decides,
+  // and its poses are held to the same fit.
+  const p3p::DistanceSolutions exact = p3p::solve_distances(q, kTolerance);
+  X.count = exact.count;
+  std::copy(exact.X.begin(), exact.X.begin() + exact.count, X.X.begin());
+  poses_from_distances(object, M, b, X, poses);
   return Status::ok;
 }
+
+}  // namespace
 
 }  // namespace pnpkit
