@@ -302,6 +302,10 @@ TEST_CASE("collinear points: the family of Theorem 6", "[linear]") {
         what << kind_name(kind) << " n = " << n << " trial " << trial;
         INFO(what.str());
         const Family f = require_ok(linear::collinear_family(p));
+        // solve() reports it on both routes, P3P (n = 3) included.
+        const Result solved = require_ok(solve(p));
+        REQUIRE(solved.family.has_value());
+        CHECK(solved.family->circle_radius == f.circle_radius);
 
         const Vec3 O = -s.R.transpose() * s.t;
         const double scale = std::max(1.0, O.norm());

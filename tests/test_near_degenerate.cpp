@@ -2,7 +2,10 @@
 // Regressions found while building the solver: near case (ii) the quartic's roots are only good
 // to O(sqrt eps), and for a small distant triangle every depth ratio is near 1 and E is near a
 // multiple of (y2 - 1)^4.
+#include <algorithm>
+
 #include "configurations.hpp"
+#include "pnpkit/pnpkit.h"
 #include "test_helpers.hpp"
 
 using namespace pnpkit;
@@ -86,4 +89,55 @@ TEST_CASE("a nearly vanishing leading coefficient: small roots beside a huge one
   CHECK(found == 1);
   // A scan of (2.1) along the ray of M1, independent of the quartic, finds 3 positive solutions.
   CHECK(r.rotation.count() == 3);
+}
+
+TEST_CASE("coordinates near the ends of double's range: an error or finite answers, never infinities", "[core]") {
+  // Squares of image coordinates near 1e154 overflow; the routes square them. Fuzzing found an OK
+  // with infinite depths here. Every number of an OK result must be finite, through the C++ API
+  // and the C ABI (which adds the least-squares depths).
+  Rng rng("extreme magnitudes");
+  const auto finite = [](const std::vector<double>& v) {
+    return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+  };
+  for (const double big : {1e100, 1e150, 2e153, 1e154, 1e200, 1e300})
+    for (const int outliers : {1, 3, 12}) {
+      Problem problem;
+      problem.image_kind = ImageKind::normalized;
+      for (int i = 0; i < 12; ++i) {
+        const Vec3 M(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(4, 6));
+        problem.object_points.push_back(M);
+        problem.image_points.emplace_back(M.x() / M.z(), i < outliers ? -big * (1 + 0.1 * i) : M.y() / M.z());
+      }
+      INFO("magnitude " << big << ", " << outliers << " point(s) there");
+      const Outcome<Result> r = solve(problem);
+      if (!r.ok()) {
+        CHECK(r.error.status == Status::not_finite);
+      } else {
+        for (const auto* set : {&r.value.rotation, &r.value.orthogonal})
+          for (const PoseSolution& s : set->solutions) CHECK((s.R.allFinite() && s.t.allFinite() && finite(s.depths)));
+        for (const LeastSquaresSolution& s : r.value.least_squares) CHECK((s.R.allFinite() && s.t.allFinite()));
+      }
+      // The C ABI: the same status, and finite least-squares depths.
+      std::vector<double> M, m;
+      for (int i = 0; i < 12; ++i) {
+        M.insert(M.end(), problem.object_points[i].data(), problem.object_points[i].data() + 3);
+        m.insert(m.end(), problem.image_points[i].data(), problem.image_points[i].data() + 2);
+      }
+      pnp_problem_t p{};
+      p.n = 12;
+      p.object_points = M.data();
+      p.image_kind = PNP_IMAGE_NORMALIZED;
+      p.image_points = m.data();
+      std::vector<pnp_solution_t> solutions(16);
+      std::vector<double> depths(16 * 12), distances(16 * 12);
+      pnp_result_t result{};
+      result.least_squares = {solutions.data(), depths.data(), distances.data(), 16, 0, 0, 0};
+      const pnp_status_t status = pnp_solve(&p, nullptr, &result);
+      CHECK((status == PNP_OK || status == PNP_ERR_NOT_FINITE));
+      if (status == PNP_OK) {
+        depths.resize(result.least_squares.count * 12);
+        distances.resize(result.least_squares.count * 12);
+        CHECK((finite(depths) && finite(distances)));
+      }
+    }
 }

@@ -526,6 +526,15 @@ bool least_squares_arrays(const pnpkit::Result& r, const pnpkit::Normalized& nor
       failure = {PNP_ERR_INTERNAL, "internal error: the least-squares depths have the wrong size"};
       return false;
     }
+    const auto finite = [](const std::vector<double>& v) {
+      return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+    };
+    if (!finite(depths[k]) || !finite(distances[k])) {
+      failure = {PNP_ERR_NOT_FINITE, "the depths of least-squares solution " + std::to_string(k) +
+                                         " overflow: the input's magnitudes are too extreme for double precision; "
+                                         "scale the coordinates towards 1"};
+      return false;
+    }
   }
   return true;
 }

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "assemble.hpp"
+#include "linear_pose.hpp"
 #include "normalize.hpp"
 #include "p3p_depth_ratio.hpp"
 #include "pnpkit/pnpkit.hpp"
@@ -41,6 +42,11 @@ Outcome<Result> solve_p3p(const Normalized& p, const Options& options, Result re
     result.rotation.upper_bound = kP3PBoundRotation;
     result.orthogonal.upper_bound = kP3PBoundOrthogonal;
   }
+
+  // Theorem 6 for three collinear points too: the circle of optical centres. Where the rays do not
+  // fit a line of points (or the centre is on it) there is no family, and the sets say what there is.
+  if (p.has_points && result.configuration.points == PointConfiguration::collinear)
+    if (const Outcome<Family> family = linear::collinear_family(p); family.ok()) result.family = family.value;
 
   int dropped = 0;
   const std::array<Vec3, 3> triangle = p.has_points ? std::array<Vec3, 3>{p.object_points[0], p.object_points[1], p.object_points[2]}
@@ -80,6 +86,46 @@ Outcome<Result> solve_p3p(const Normalized& p, const Options& options, Result re
   return O{result, {}};
 }
 
+bool finite(const std::vector<double>& v) {
+  return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+}
+bool finite(const PoseSolution& s) {
+  return s.R.allFinite() && s.t.allFinite() && s.center.allFinite() && finite(s.depths) && finite(s.distances) &&
+         std::isfinite(s.y2) && std::isfinite(s.y3) && std::isfinite(s.residual);
+}
+bool finite(const DistanceSolution& s) {
+  return finite(s.distances) && std::isfinite(s.y2) && std::isfinite(s.y3) && std::isfinite(s.residual);
+}
+bool finite(const LeastSquaresSolution& s) {
+  return s.R.allFinite() && s.t.allFinite() && s.center.allFinite() && std::isfinite(s.residual) &&
+         std::isfinite(s.cost) && (!s.rms_px || std::isfinite(*s.rms_px));
+}
+bool finite(const Family& f) {
+  return f.line_point.allFinite() && f.line_direction.allFinite() && f.circle_center.allFinite() &&
+         std::isfinite(f.circle_radius) && finite(f.distances);
+}
+template <class S>
+bool all_finite(const std::vector<S>& solutions) {
+  return std::all_of(solutions.begin(), solutions.end(), [](const S& s) { return finite(s); });
+}
+
+// Input near the ends of double's range can overflow on the way (squares of coordinates near
+// 1e154, say): an answer with an infinity or a NaN in it is an error, never an OK.
+Error overflow(const std::string& what) {
+  return {Status::not_finite, what + " overflows to infinity or NaN: the input's magnitudes are too extreme for double "
+                                     "precision; scale the coordinates towards 1"};
+}
+
+Error overflow_error(const Result& r) {
+  const char* where = !all_finite(r.distance.solutions)    ? "a distance solution"
+                      : !all_finite(r.rotation.solutions)   ? "a rotation solution"
+                      : !all_finite(r.orthogonal.solutions) ? "an orthogonal solution"
+                      : !all_finite(r.least_squares)        ? "a least-squares solution"
+                      : r.family && !finite(*r.family)      ? "the collinear family"
+                                                            : nullptr;
+  return where ? overflow(where) : Error{};
+}
+
 }  // namespace
 
 Outcome<Result> solve(const Normalized& p, const Options& options) {
@@ -89,6 +135,8 @@ Outcome<Result> solve(const Normalized& p, const Options& options) {
   if (Error e = detail::coincidence_error(p, options.tolerance); e.status != Status::ok)
     return O::failure(e.status, e.message);
   Outcome<Result> out = p.n == 3 ? solve_p3p(p, options, std::move(result)) : detail::solve_pnp(p, options, std::move(result));
+  if (out.ok())
+    if (Error e = overflow_error(out.value); e.status != Status::ok) return O::failure(e.status, e.message);
   if (out.ok()) {
     // Half the digits lost: an answer to be read with care (1 / sqrt(eps), about 6.7e7).
     Configuration& c = out.value.configuration;
@@ -122,7 +170,12 @@ Outcome<LeastSquaresSolution> solve_least_squares(const Problem& problem, const 
   if (p.value.n < 4)
     return O::failure(Status::invalid_count,
                       "the least-squares route needs at least 4 points; got " + std::to_string(p.value.n));
-  return detail::least_squares_route(p.value, options);
+  Outcome<LeastSquaresSolution> out = detail::least_squares_route(p.value, options);
+  if (out.ok() && !finite(out.value)) {
+    const Error e = overflow("the least-squares solution");
+    return O::failure(e.status, e.message);
+  }
+  return out;
 }
 
 }  // namespace pnpkit
