@@ -182,6 +182,12 @@ double largest_cubic_root(double a, double b, double c) {
 
 }  // namespace
 
+// Where the closed form hands over to the companion matrix: a quadratic factor's discriminant this
+// small against its terms, or two real roots this close (relative). Tuned on the stress families
+// near case (ii) and the danger cylinder, which lost no truth with these; they send about 0.3% of
+// random problems (Lambda Twist's distribution) to the exact route, 0.17% before.
+constexpr double kClosePair = 1e-7, kCloseRoots = 1e-4;
+
 int ferrari_real_roots(const Quartic& c, std::array<double, 4>& roots) {
   const double scale = std::max({std::abs(c[0]), std::abs(c[1]), std::abs(c[2]), std::abs(c[3]), std::abs(c[4])});
   if (!(std::abs(c[4]) > 1e-10 * scale) || !std::isfinite(scale)) return -1;
@@ -191,6 +197,15 @@ int ferrari_real_roots(const Quartic& c, std::array<double, 4>& roots) {
                d = c[0] * inverse_leading;
   const double s = a / 4, s2 = s * s;
   const double p = b - 6 * s2, q = cc - 2 * b * s + 8 * s2 * s, r = d - cc * s + b * s2 - 3 * s2 * s2;
+  // How many real roots there are, from the discriminant's sign: 4 when it is positive with p < 0
+  // and 4 r < p^2, 2 when it is negative, else 0. Ferrari's count must agree: near two close roots
+  // an error in the resolvent root turns a real pair complex (solutions near case (ii) and the
+  // danger cylinder, with well-conditioned distances, were lost that way). Where the two disagree,
+  // whichever is wrong, the companion matrix decides.
+  const double p2 = p * p, q2 = q * q;
+  const double discriminant = 256 * r * r * r - 128 * p2 * r * r + 144 * p * q2 * r - 27 * q2 * q2 +
+                              16 * p2 * p2 * r - 4 * p2 * p * q2;
+  const int expected = discriminant < 0 ? 2 : (p < 0 && 4 * r < p2) ? 4 : 0;
   // (x^2 + p/2 + m)^2 - (sqrt(2m) x - q / (2 sqrt(2m)))^2 is the quartic when m solves the resolvent
   // m^3 + p m^2 + (p^2/4 - r) m - q^2/8 = 0, whose largest root is positive when q != 0.
   const double m = largest_cubic_root(p, p * p / 4 - r, -q * q / 8);
@@ -202,12 +217,17 @@ int ferrari_real_roots(const Quartic& c, std::array<double, 4>& roots) {
     // x^2 + sign w x + (p/2 + m - sign h) = 0
     const double B = sign * w, C = p / 2 + m - sign * h;
     const double disc = B * B - 4 * C;
-    if (std::abs(disc) <= 1e-8 * (B * B + 4 * std::abs(C))) return -1;
+    // A pair of roots too close to call real or complex.
+    if (std::abs(disc) <= kClosePair * (B * B + 4 * std::abs(C))) return -1;
     if (disc < 0) continue;
     const double k = -0.5 * (B + std::copysign(std::sqrt(disc), B));
     roots[count++] = k - s;
     roots[count++] = C / k - s;
   }
+  if (count != expected) return -1;
+  for (int i = 0; i < count; ++i)
+    for (int j = i + 1; j < count; ++j)
+      if (std::abs(roots[i] - roots[j]) <= kCloseRoots * (1 + std::abs(roots[i]))) return -1;
   // No Newton on c here: the caller's Newton on (2.1) takes as few steps from these roots as from
   // polished ones (measured), so polishing them would be paid twice.
   return count;

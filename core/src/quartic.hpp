@@ -25,7 +25,8 @@ int root_candidates(const Quartic& c, std::array<double, 4>& roots);
 // instead). Returns the count (0..4), or -1 where the closed form cannot be trusted and the caller must
 // use root_candidates: a leading coefficient that vanishes relative to the others, a resolvent root
 // at or near 0 (where the factors are 0/0), a factor with a near-zero discriminant (a near-double
-// root, which rounding may have turned complex), or anything not finite.
+// root, which rounding may have turned complex), two real roots within 1e-4 of each other, a count
+// of real roots that the quartic's discriminant contradicts, or anything not finite.
 int ferrari_real_roots(const Quartic& c, std::array<double, 4>& roots);
 
 // Roots of a y^2 + b y + c = 0 by the cancellation-free formula; near-real complex pairs give
