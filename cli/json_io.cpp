@@ -294,6 +294,14 @@ class PathTracker final : public nlohmann::json_sax<Json> {
   std::size_t position = 0;  // characters read when the parse stopped: the token ends there
   bool failed = false;
 
+  // Limits: the parse stops (returns false) at the first value beyond them, with `exceeded` set
+  // and `path` naming where.
+  std::size_t max_values = std::numeric_limits<std::size_t>::max();
+  std::size_t max_depth = std::numeric_limits<std::size_t>::max();
+  std::size_t values = 0;
+  bool track_paths = true;  // false: no path, and no memory per level (for text of any depth)
+  enum class Exceeded { none, values, depth } exceeded = Exceeded::none;
+
   bool null() override { return value(); }
   bool boolean(bool) override { return value(); }
   bool number_integer(number_integer_t) override { return value(); }
@@ -302,7 +310,8 @@ class PathTracker final : public nlohmann::json_sax<Json> {
   bool string(string_t&) override { return value(); }
   bool binary(binary_t&) override { return value(); }
   bool start_object(std::size_t) override {
-    frames_.push_back(Frame{false, 0, {}});
+    if (!start()) return false;
+    if (track_paths) frames_.push_back(Frame{false, 0, {}});
     return true;
   }
   bool key(string_t& k) override {
@@ -311,28 +320,25 @@ class PathTracker final : public nlohmann::json_sax<Json> {
   }
   bool end_object() override {
     if (!frames_.empty()) frames_.pop_back();
-    return value();
+    return next();
   }
   bool start_array(std::size_t) override {
-    frames_.push_back(Frame{true, 0, {}});
+    if (!start()) return false;
+    if (track_paths) frames_.push_back(Frame{true, 0, {}});
     return true;
   }
   bool end_array() override {
     if (!frames_.empty()) frames_.pop_back();
-    return value();
+    return next();
   }
-  bool parse_error(std::size_t at, const std::string& last_token, const nlohmann::detail::exception&) override {
+  std::optional<Json::parse_error> syntax_error;  // the parse error, when the text is malformed
+
+  bool parse_error(std::size_t at, const std::string& last_token, const nlohmann::detail::exception& e) override {
+    if (const auto* syntax = dynamic_cast<const Json::parse_error*>(&e)) syntax_error.emplace(*syntax);
     failed = true;
     position = at;
     token = last_token;
-    path.clear();
-    for (const Frame& f : frames_) {
-      if (f.array) {
-        path += "[" + std::to_string(f.index) + "]";
-      } else {
-        path += (path.empty() ? "" : ".") + f.key;
-      }
-    }
+    set_path();
     return false;
   }
 
@@ -344,7 +350,34 @@ class PathTracker final : public nlohmann::json_sax<Json> {
   };
   std::vector<Frame> frames_;
 
+  void set_path() {
+    path.clear();
+    for (const Frame& f : frames_) {
+      if (f.array) {
+        path += "[" + std::to_string(f.index) + "]";
+      } else {
+        path += (path.empty() ? "" : ".") + f.key;
+      }
+    }
+  }
+  // One more value, and, for an array or object, one more level.
+  bool start() {
+    if (++values > max_values) return stop(Exceeded::values);
+    if (frames_.size() + 1 > max_depth) return stop(Exceeded::depth);
+    return true;
+  }
+  bool stop(Exceeded what) {
+    exceeded = what;
+    set_path();
+    return false;
+  }
+  // A scalar value, counted.
   bool value() {
+    if (++values > max_values) return stop(Exceeded::values);
+    return next();
+  }
+  // The end of one element of the enclosing array.
+  bool next() {
     if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
     return true;
   }
@@ -553,6 +586,41 @@ OrderedJson error_to_json(const std::optional<std::string>& id, const Error& err
 Outcome<Json> parse_text(const std::string& text, int first_line, std::optional<std::string>* id) {
   using O = Outcome<Json>;
   if (id != nullptr) id->reset();
+  if (text.size() > kMaxTextBytes) {
+    return O::failure(Status::invalid_input, "the text is " + std::to_string(text.size()) + " bytes, more than the " +
+                                                 std::to_string(kMaxTextBytes) + " (64 MiB) one problem may take");
+  }
+  {
+    // The limits first, on the stream of values alone, so that nothing too large is ever built.
+    PathTracker limits;
+    limits.max_values = kMaxValues;
+    limits.max_depth = kMaxDepth;
+    try {
+      Json::sax_parse(text, &limits);
+    } catch (const std::exception&) {
+      // Reported by the parse below.
+    }
+    const std::string where = limits.path.empty() ? "the top level" : limits.path;
+    if (limits.exceeded != PathTracker::Exceeded::none) {
+      // Malformed text is a parse error whatever its size: read on, without the limits, to see.
+      PathTracker rest;
+      rest.track_paths = false;
+      try {
+        Json::sax_parse(text, &rest);
+      } catch (const std::exception&) {
+      }
+      if (rest.syntax_error) return O::failure(Status::parse_error, parse_error_message(text, *rest.syntax_error, first_line));
+    }
+    if (limits.exceeded == PathTracker::Exceeded::values) {
+      return O::failure(Status::invalid_input, "the text holds more than " + std::to_string(kMaxValues) +
+                                                   " JSON values (numbers, arrays, ...), the most one problem may "
+                                                   "take: the limit is reached at " + where);
+    }
+    if (limits.exceeded == PathTracker::Exceeded::depth) {
+      return O::failure(Status::invalid_input, "the text nests arrays and objects more than " +
+                                                   std::to_string(kMaxDepth) + " deep, at " + where);
+    }
+  }
   try {
     return O{Json::parse(text), Error{}};
   } catch (const Json::parse_error& e) {

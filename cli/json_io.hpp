@@ -20,6 +20,12 @@
 namespace pnpkit::json {
 
 using Json = nlohmann::json;           // input side
+
+// Limits on one JSON text (a line of JSON Lines, or a whole document), checked before it is parsed
+// into memory: more is an invalid_input error, and the lines after it are still read.
+inline constexpr std::size_t kMaxTextBytes = std::size_t{64} << 20;  // 64 MiB
+inline constexpr std::size_t kMaxValues = std::size_t{1} << 22;      // 4194304 JSON values (numbers, arrays, ...)
+inline constexpr std::size_t kMaxDepth = 64;                         // nesting of arrays and objects
 using OrderedJson = nlohmann::ordered_json;  // output side
 
 // A problem as read from JSON: either a Problem (object points and an image side) or a
@@ -60,7 +66,9 @@ OrderedJson ransac_to_json(const RansacResult& ransac);
 // {"id": id or null, "error": {"code": status_name(status), "message": message}}.
 OrderedJson error_to_json(const std::optional<std::string>& id, const Error& error);
 
-// Parses JSON text. Malformed text gives parse_error with the position as "line L, column C",
+// Parses JSON text. Text beyond the limits above gives invalid_input, saying which limit and, for
+// the number of values or the nesting, where (e.g. "object_points[1398101][1]"), without building
+// the value. Malformed text gives parse_error with the position as "line L, column C",
 // counting lines from `first_line` (for a line of a JSON Lines file). A number too large for a
 // double (1e400) gives not_finite and names where it is, e.g. "object_points[0][1]"; then, with
 // `id` given, *id is the problem's id (the text is otherwise well-formed), so that the error can

@@ -86,6 +86,10 @@ const char* const kSolveUsage =
     "  still solved. Codes: invalid_input, parse_error, not_finite, invalid_intrinsics,\n"
     "  invalid_tolerance, invalid_count, coincident_points, coincident_rays, ...\n"
     "\n"
+    "Limits: a line (or a whole document) of at most 64 MiB, 4194304 JSON values and 64 levels of\n"
+    "nesting (a longer line is skipped as it is read and gets an invalid_input line); at most 4096\n"
+    "points per problem (invalid_count beyond).\n"
+    "\n"
     "Exit status: 0 when every problem was solved, 1 when any gave an error, 2 for a usage error.\n";
 
 const char* const kConstructUsage =
@@ -120,6 +124,50 @@ int usage_error(const std::string& command, const std::string& message) {
 
 bool is_blank(const std::string& s) { return s.find_first_not_of(" \t\r\n\f\v") == std::string::npos; }
 
+// One line of the input: its text (without the '\n'), its number (from 1), and whether it was
+// longer than pj::kMaxTextBytes (then the text is dropped as it is read, never held whole).
+struct Line {
+  std::string text;
+  int number = 0;
+  bool too_long = false;
+};
+
+// Reads lines of at most pj::kMaxTextBytes bytes, and skips past longer ones.
+class LineReader {
+ public:
+  explicit LineReader(std::istream& in) : buffer_(in.rdbuf()) {}
+
+  // The next line; false at the end of the input.
+  bool next(Line& line) {
+    line.text.clear();
+    line.too_long = false;
+    if (buffer_ == nullptr) return false;
+    int c = buffer_->sbumpc();
+    if (c == std::char_traits<char>::eof()) return false;
+    line.number = ++number_;
+    while (c != std::char_traits<char>::eof() && c != '\n') {
+      if (line.text.size() < pj::kMaxTextBytes) {
+        line.text.push_back(static_cast<char>(c));
+      } else if (!line.too_long) {
+        line.too_long = true;
+        std::string().swap(line.text);
+      }
+      c = buffer_->sbumpc();
+    }
+    return true;
+  }
+
+ private:
+  std::streambuf* buffer_;
+  int number_ = 0;
+};
+
+// The error of a line beyond pj::kMaxTextBytes.
+pnpkit::Error too_long_error(int number) {
+  return {pnpkit::Status::invalid_input, "line " + std::to_string(number) + " is longer than the " +
+                                             std::to_string(pj::kMaxTextBytes) + " bytes (64 MiB) one problem may take"};
+}
+
 // Writes results, one per line, flushed, and remembers whether any was an error.
 class Writer {
  public:
@@ -145,6 +193,14 @@ class Writer {
       solve_value(parsed.value);
     }
   }
+  // One line of JSON Lines: blank lines are skipped, a line too long is an error.
+  void solve_line(const Line& line) {
+    if (line.too_long) {
+      emit(pj::error_to_json(std::nullopt, too_long_error(line.number)), false);
+    } else if (!is_blank(line.text)) {
+      solve_text(line.text, line.number);
+    }
+  }
   bool any_error() const { return any_error_; }
 
  private:
@@ -157,59 +213,64 @@ class Writer {
 };
 
 // JSON Lines, streamed; or, when the first non-blank line is not complete JSON by itself, the
-// whole input as one document if it parses as one (else line by line after all).
+// whole input as one document if it parses as one and fits pj::kMaxTextBytes (else line by line
+// after all). No line, and no document, is held beyond that size.
 int solve_stream(std::istream& in) {
   Writer writer;
-  std::string line;
-  int line_number = 0;
+  LineReader reader(in);
+  Line line;
   bool have_first = false;
-  while (std::getline(in, line)) {
-    ++line_number;
-    if (!is_blank(line)) {
+  while (reader.next(line)) {
+    if (line.too_long || !is_blank(line.text)) {
       have_first = true;
       break;
     }
   }
   if (!have_first) return kExitOk;
 
-  const int first_number = line_number;
-  const pnpkit::Outcome<pj::Json> first = pj::parse_text(line, first_number);
-  if (first.ok()) {
-    writer.solve_value(first.value);
-  } else if (first.error.status != pnpkit::Status::parse_error) {
-    writer.solve_text(line, first_number);  // reports the error, with the id where it can be read
+  if (line.too_long) {
+    writer.solve_line(line);
   } else {
-    // Perhaps a pretty-printed document: read the rest and try it whole.
-    const std::string first_line = line;
-    std::vector<std::string> rest;
-    std::string document = line;
-    while (std::getline(in, line)) {
-      rest.push_back(line);
-      document += '\n';
-      document += line;
+    const int first_number = line.number;
+    const pnpkit::Outcome<pj::Json> first = pj::parse_text(line.text, first_number);
+    if (first.ok()) {
+      writer.solve_value(first.value);
+    } else if (first.error.status != pnpkit::Status::parse_error) {
+      writer.solve_text(line.text, first_number);  // reports the error, with the id where it can be read
+    } else {
+      // Perhaps a pretty-printed document: read the rest, up to the size limit, and try it whole.
+      const Line first_line = line;
+      std::vector<Line> rest;
+      std::size_t size = first_line.text.size();
+      bool fits = true;
+      while (fits && reader.next(line)) {
+        size += 1 + line.text.size();
+        fits = !line.too_long && size <= pj::kMaxTextBytes;
+        rest.push_back(line);
+      }
+      if (fits) {
+        std::string document = first_line.text;
+        for (const Line& l : rest) {
+          document += '\n';
+          document += l.text;
+        }
+        const pnpkit::Outcome<pj::Json> whole = pj::parse_text(document, first_number);
+        if (whole.ok()) {
+          writer.solve_value(whole.value);
+          return writer.any_error() ? kExitError : kExitOk;
+        }
+        if (whole.error.status != pnpkit::Status::parse_error) {  // one well-formed document, e.g. with 1e400
+          writer.solve_text(document, first_number);
+          return kExitError;
+        }
+      }
+      // Not one document either: line by line after all.
+      writer.solve_text(first_line.text, first_number);
+      for (const Line& l : rest) writer.solve_line(l);
     }
-    const pnpkit::Outcome<pj::Json> whole = pj::parse_text(document, first_number);
-    if (whole.ok()) {
-      writer.solve_value(whole.value);
-      return writer.any_error() ? kExitError : kExitOk;
-    }
-    if (whole.error.status != pnpkit::Status::parse_error) {  // one well-formed document, e.g. with 1e400
-      writer.solve_text(document, first_number);
-      return kExitError;
-    }
-    // Not one document either: line by line after all.
-    writer.solve_text(first_line, first_number);
-    for (const std::string& l : rest) {
-      ++line_number;
-      if (!is_blank(l)) writer.solve_text(l, line_number);
-    }
-    return writer.any_error() ? kExitError : kExitOk;
   }
 
-  while (std::getline(in, line)) {
-    ++line_number;
-    if (!is_blank(line)) writer.solve_text(line, line_number);
-  }
+  while (reader.next(line)) writer.solve_line(line);
   return writer.any_error() ? kExitError : kExitOk;
 }
 

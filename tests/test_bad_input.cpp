@@ -333,3 +333,148 @@ TEST_CASE("degenerate: coplanar rays and coincident points are classified", "[co
   CHECK(c.points == PointConfiguration::coincident);
   CHECK_FALSE(c.notes.empty());
 }
+
+// ---- The limits on n, denormals, skew, and the ransac options (issue 6, the validation audit) ----
+
+namespace {
+
+// n points in general position, seen in normalized coordinates (or as bearings), none coincident.
+Problem grid_problem(int n, ImageKind kind = ImageKind::normalized) {
+  Problem p;
+  p.image_kind = kind;
+  for (int i = 0; i < n; ++i) {
+    const Vec3 X(0.01 * (i % 97) - 0.5, 0.01 * ((i / 97) % 97) - 0.5, 5 + 0.001 * (i / 9409) + 0.0003 * (i % 7));
+    p.object_points.push_back(X);
+    if (kind == ImageKind::bearings) p.bearings.push_back(X);
+    else p.image_points.push_back(X.head<2>() / X.z());
+  }
+  return p;
+}
+
+template <class T>
+void expect_outcome(const Outcome<T>& o, Status status, const std::string& needle) {
+  INFO("expected " << status_name(status) << " mentioning '" << needle << "'; got " << status_name(o.error.status)
+                   << ": '" << o.error.message << "'");
+  CHECK(o.error.status == status);
+  CHECK(o.error.message.find(needle) != std::string::npos);
+}
+
+}  // namespace
+
+TEST_CASE("bad input: n above the limits, per call", "[core]") {
+  // solve, classify (through normalize): at most kMaxSolvePoints, refused before the n x n matrices.
+  CHECK(normalize(grid_problem(kMaxSolvePoints)).ok());
+  expect_outcome(normalize(grid_problem(kMaxSolvePoints + 1)), Status::invalid_count,
+                 "object_points has " + std::to_string(kMaxSolvePoints + 1) + " points");
+  expect_outcome(solve(grid_problem(kMaxSolvePoints + 1)), Status::invalid_count, "use ransac");
+  DistanceProblem big;
+  big.distances = big.ray_angles = Eigen::MatrixXd::Zero(kMaxSolvePoints + 1, kMaxSolvePoints + 1);
+  expect_outcome(solve(big), Status::invalid_count, "distances has");
+  // The O(n) routes take more: ransac and the least-squares route.
+  const Problem many = grid_problem(20000);
+  RansacOptions o = ransac_options_for(ImageKind::normalized);
+  o.max_iterations = 5;
+  CHECK(ransac(many, o).error.status != Status::invalid_count);
+  CHECK(solve_least_squares(many).error.status != Status::invalid_count);
+  // Beyond kMaxPoints nothing is taken (the rows are not checked one by one first).
+  Problem huge;
+  huge.object_points.assign(static_cast<std::size_t>(kMaxPoints) + 1, Vec3(0, 0, 1));
+  huge.image_points.assign(static_cast<std::size_t>(kMaxPoints) + 1, Vec2(0, 0));
+  expect_outcome(ransac(huge, o), Status::invalid_count, "more than the 1000000");
+  expect_outcome(solve_least_squares(huge), Status::invalid_count, "more than the 1000000");
+  expect_outcome(solve(huge), Status::invalid_count, "object_points has 1000001 points");
+}
+
+TEST_CASE("bad input: denormal and huge intrinsics, skew", "[core]") {
+  const P3PSample s = base_sample();
+  const double denormal = std::numeric_limits<double>::denorm_min();
+  const struct {
+    double Intrinsics::*field;
+    double value;
+    Status status;
+    const char* mentions;
+  } cases[] = {
+      {&Intrinsics::fx, 0, Status::invalid_intrinsics, "intrinsics.fx is 0"},
+      {&Intrinsics::fx, -800, Status::invalid_intrinsics, "intrinsics.fx is -800"},
+      {&Intrinsics::fy, -0.0, Status::invalid_intrinsics, "intrinsics.fy"},
+      {&Intrinsics::fx, denormal, Status::invalid_intrinsics, "intrinsics.fx"},
+      {&Intrinsics::fy, denormal, Status::invalid_intrinsics, "intrinsics.fy"},
+      {&Intrinsics::fx, kNaN, Status::not_finite, "intrinsics.fx"},
+      {&Intrinsics::cx, kInf, Status::not_finite, "intrinsics.cx"},
+      {&Intrinsics::cy, -kInf, Status::not_finite, "intrinsics.cy"},
+      {&Intrinsics::skew, kNaN, Status::not_finite, "intrinsics.skew"},
+  };
+  for (const auto& c : cases) {
+    Problem p = pixel_problem(s);
+    p.intrinsics.*c.field = c.value;
+    INFO(c.mentions << " = " << c.value);
+    expect_error(p, c.status, c.mentions);
+  }
+  // det K = fx fy: no skew makes K singular, so any finite skew is taken (and the rays follow it).
+  for (double skew : {-1e6, 1e6, 800.0}) {
+    Problem p = pixel_problem(s);
+    p.intrinsics.skew = skew;
+    INFO("skew " << skew);
+    CHECK(normalize(p).ok());
+  }
+  // A denormal coordinate is finite and taken where it means something.
+  Problem q = normalized_problem(s);
+  q.image_points[0].x() = denormal;
+  CHECK(normalize(q).ok());
+}
+
+TEST_CASE("bad input: the ransac options, per image kind", "[core][ransac]") {
+  CHECK(ransac_options_for(ImageKind::pixels).threshold == 2);
+  CHECK(ransac_options_for(ImageKind::normalized).threshold == 0.0025);
+  CHECK(ransac_options_for(ImageKind::bearings).threshold == 0.0025);
+  CHECK(ransac_options_for(ImageKind::bearings).confidence == RansacOptions{}.confidence);
+  const struct {
+    ImageKind kind;
+    double threshold, confidence;
+    int max_iterations;
+    const char* mentions;
+  } bad[] = {
+      {ImageKind::pixels, 0, 0.999, 100, "threshold is 0"},
+      {ImageKind::pixels, -2, 0.999, 100, "threshold is -2"},
+      {ImageKind::pixels, kNaN, 0.999, 100, "threshold is nan"},
+      {ImageKind::normalized, kInf, 0.999, 100, "threshold is inf"},
+      {ImageKind::bearings, M_PI, 0.999, 100, "below pi"},
+      {ImageKind::bearings, 4, 0.999, 100, "below pi"},
+      {ImageKind::pixels, 2, 0, 100, "confidence is 0"},
+      {ImageKind::pixels, 2, 1, 100, "confidence is 1"},
+      {ImageKind::pixels, 2, kNaN, 100, "confidence is nan"},
+      {ImageKind::pixels, 2, -0.5, 100, "confidence is -0.5"},
+      {ImageKind::pixels, 2, 0.999, 0, "max_iterations is 0"},
+      {ImageKind::pixels, 2, 0.999, -1, "max_iterations is -1"},
+  };
+  Rng rng("bad input: ransac options");
+  for (const auto& b : bad) {
+    Problem p = outlier_scene(rng, 20, 0.2, 1, b.kind).problem;
+    RansacOptions o;
+    o.threshold = b.threshold;
+    o.confidence = b.confidence;
+    o.max_iterations = b.max_iterations;
+    INFO(b.mentions);
+    expect_outcome(ransac(p, o), Status::invalid_input, b.mentions);
+    // The option is named whatever else is wrong with the problem.
+    p.object_points[0].x() = kNaN;
+    expect_outcome(ransac(p, o), Status::invalid_input, b.mentions);
+  }
+}
+
+// The known gap of issue 6: a threshold of 2 (the pixel default) in normalized units or radians
+// takes every point as an inlier; the kind's default does not.
+TEST_CASE("bad input: the default ransac threshold depends on the image kind", "[core][ransac]") {
+  for (ImageKind kind : {ImageKind::normalized, ImageKind::bearings}) {
+    Rng rng("bad input: default threshold");
+    const OutlierScene s = outlier_scene(rng, 60, 0.3, 1, kind);
+    const Outcome<RansacResult> pixel_default = ransac(s.problem, RansacOptions{});
+    const Outcome<RansacResult> kind_default = ransac(s.problem, ransac_options_for(kind));
+    REQUIRE(kind_default.ok());
+    INFO("kind " << static_cast<int>(kind));
+    for (int i : kind_default.value.inliers) CHECK_FALSE(s.outlier[i]);
+    CHECK(kind_default.value.inliers.size() >= 30);
+    // With 2 the outliers get in (or nothing is consistent): the reason for the kind's default.
+    if (pixel_default.ok()) CHECK(pixel_default.value.inliers.size() > kind_default.value.inliers.size());
+  }
+}

@@ -1745,6 +1745,440 @@ static void check_p3p_fast(void) {
   CHECK_STATUS(pnp_p3p_batch(2, M2, NULL, RB, tB, counts, 1), PNP_ERR_NULL_POINTER);
 }
 
+
+/* ---- The validation audit (issue 6): every entry point, table-driven ---- */
+
+/* pnp_solve and pnp_classify on one bad problem: the status, and a message that names the input. */
+static void expect_both(const pnp_problem_t* p, const pnp_options_t* o, pnp_status_t want, const char* what,
+                        const char* mentions, int line) {
+  static pnp_result_t r;
+  pnp_status_t st;
+  expect_error(p, o, want, what, mentions, line);
+  if (want == PNP_ERR_COINCIDENT_POINTS || want == PNP_ERR_COINCIDENT_RAYS) return; /* classified, not refused */
+  memset(&r, 0, sizeof r);
+  st = pnp_classify(p, o, &r);
+  check_at(st == want, line, what, "pnp_classify: got %s, want %s; message \"%s\"", pnp_status_name(st),
+           pnp_status_name(want), r.message);
+  if (mentions != NULL)
+    check_at(strstr(r.message, mentions) != NULL, line, what, "pnp_classify: message \"%s\" does not mention \"%s\"",
+             r.message, mentions);
+}
+
+#define GRID_N 5000
+static double g_grid_M[3 * GRID_N], g_grid_image[3 * GRID_N];
+
+/* n points of a grid seen in normalized coordinates (or as bearings), none coincident. */
+static pnp_problem_t grid_problem(size_t n, pnp_image_kind_t kind) {
+  pnp_problem_t p;
+  size_t i;
+  memset(&p, 0, sizeof p);
+  for (i = 0; i < n && i < GRID_N; ++i) {
+    const double X[3] = {0.01 * (double)(i % 97) - 0.5, 0.01 * (double)((i / 97) % 97) - 0.5,
+                         5 + 0.0003 * (double)(i % 7)};
+    memcpy(g_grid_M + 3 * i, X, sizeof X);
+    if (kind == PNP_IMAGE_BEARINGS) {
+      memcpy(g_grid_image + 3 * i, X, sizeof X);
+    } else {
+      g_grid_image[2 * i] = X[0] / X[2];
+      g_grid_image[2 * i + 1] = X[1] / X[2];
+    }
+  }
+  p.n = n;
+  p.object_points = g_grid_M;
+  p.image_kind = kind;
+  p.image_points = g_grid_image;
+  return p;
+}
+
+static void check_validation_problems(const fixture* f) {
+  static double M[9], I[9];
+  static full_result fr;
+  pnp_problem_t p;
+  pnp_options_t o;
+  size_t k, i;
+  char mention[64];
+  const double denormal = 4.9406564584124654e-324;
+
+  g_section = "validation: n per call";
+  {
+    const struct {
+      size_t n;
+      pnp_image_kind_t kind;
+      const char* mentions;
+    } counts[] = {{0, PNP_IMAGE_NORMALIZED, "got 0"},
+                  {1, PNP_IMAGE_BEARINGS, "got 1"},
+                  {2, PNP_IMAGE_PIXELS, "got 2"},
+                  {PNP_MAX_SOLVE_POINTS + 1, PNP_IMAGE_NORMALIZED, "object_points has 4097 points"},
+                  {PNP_MAX_SOLVE_POINTS + 1, PNP_IMAGE_BEARINGS, "use ransac"},
+                  {PNP_MAX_POINTS + 1, PNP_IMAGE_NORMALIZED, "problem->n is 1000001"},
+                  {(size_t)-1, PNP_IMAGE_BEARINGS, "problem->n"},
+                  {PNP_MAX_DISTANCE_POINTS + 1, PNP_IMAGE_NONE, "PNP_IMAGE_NONE"}};
+    for (k = 0; k < sizeof counts / sizeof counts[0]; ++k) {
+      p = grid_problem(counts[k].n, counts[k].kind);
+      p.intrinsics = f->K;
+      if (counts[k].kind == PNP_IMAGE_NONE) p.distances = p.ray_angles = g_grid_M;
+      expect_both(&p, NULL, PNP_ERR_INVALID_COUNT, "n", counts[k].mentions, __LINE__);
+    }
+    p = grid_problem(PNP_MAX_SOLVE_POINTS, PNP_IMAGE_NORMALIZED);
+    memset(&fr.result, 0, sizeof fr.result); /* a size query */
+    CHECK_STATUS(pnp_classify(&p, NULL, &fr.result), PNP_OK);
+    CHECK(fr.result.configuration.n == PNP_MAX_SOLVE_POINTS, "classify n %zu", fr.result.configuration.n);
+  }
+
+  g_section = "validation: NaN and infinity in every array";
+  {
+    const double bad[] = {NAN, INFINITY, -INFINITY};
+    const pnp_image_kind_t kinds[] = {PNP_IMAGE_NORMALIZED, PNP_IMAGE_PIXELS, PNP_IMAGE_BEARINGS};
+    size_t b, kk, j;
+    for (b = 0; b < 3; ++b)
+      for (kk = 0; kk < 3; ++kk) {
+        const size_t width = kinds[kk] == PNP_IMAGE_BEARINGS ? 3 : 2;
+        for (i = 0; i < 3; ++i)
+          for (j = 0; j < 3; ++j) {
+            p = problem_of(f, kinds[kk]);
+            memcpy(M, p.object_points, sizeof M);
+            M[3 * i + j] = bad[b];
+            p.object_points = M;
+            snprintf(mention, sizeof mention, "object_points[%zu][%zu] is %s", i, j, b == 0 ? "NaN" : "infinite");
+            expect_both(&p, NULL, PNP_ERR_NOT_FINITE, "object point", mention, __LINE__);
+            if (j >= width) continue;
+            p = problem_of(f, kinds[kk]);
+            memcpy(I, p.image_points, sizeof(double) * 3 * width);
+            I[width * i + j] = bad[b];
+            p.image_points = I;
+            snprintf(mention, sizeof mention, "%s[%zu][%zu]", width == 3 ? "bearings" : "image_points", i, j);
+            expect_both(&p, NULL, PNP_ERR_NOT_FINITE, "image point", mention, __LINE__);
+          }
+      }
+  }
+
+  g_section = "validation: intrinsics";
+  {
+    const struct {
+      size_t field; /* fx fy cx cy skew */
+      double value;
+      pnp_status_t status;
+      const char* mentions;
+    } cases[] = {{0, 0, PNP_ERR_INVALID_INTRINSICS, "intrinsics.fx is 0"},
+                 {0, -800, PNP_ERR_INVALID_INTRINSICS, "intrinsics.fx is -800"},
+                 {1, -1, PNP_ERR_INVALID_INTRINSICS, "intrinsics.fy"},
+                 {0, NAN, PNP_ERR_NOT_FINITE, "intrinsics.fx"},
+                 {1, INFINITY, PNP_ERR_NOT_FINITE, "intrinsics.fy"},
+                 {0, 4.9406564584124654e-324, PNP_ERR_INVALID_INTRINSICS, "intrinsics.fx"},
+                 {2, INFINITY, PNP_ERR_NOT_FINITE, "intrinsics.cx"},
+                 {3, -INFINITY, PNP_ERR_NOT_FINITE, "intrinsics.cy"},
+                 {4, NAN, PNP_ERR_NOT_FINITE, "intrinsics.skew"}};
+    for (k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
+      double* fields[5];
+      p = problem_of(f, PNP_IMAGE_PIXELS);
+      fields[0] = &p.intrinsics.fx;
+      fields[1] = &p.intrinsics.fy;
+      fields[2] = &p.intrinsics.cx;
+      fields[3] = &p.intrinsics.cy;
+      fields[4] = &p.intrinsics.skew;
+      *fields[cases[k].field] = cases[k].value;
+      expect_both(&p, NULL, cases[k].status, "intrinsics", cases[k].mentions, __LINE__);
+    }
+    /* det K = fx fy: no skew makes K singular. A denormal image coordinate is a number like any other. */
+    p = problem_of(f, PNP_IMAGE_PIXELS);
+    p.intrinsics.skew = 1e6;
+    prepare(&fr);
+    CHECK_STATUS(pnp_solve(&p, NULL, &fr.result), PNP_OK);
+    p = problem_of(f, PNP_IMAGE_NORMALIZED);
+    memcpy(I, f->normalized, sizeof f->normalized);
+    I[0] = denormal;
+    p.image_points = I;
+    CHECK_STATUS(pnp_classify(&p, NULL, &fr.result), PNP_OK);
+  }
+
+  g_section = "validation: tolerance";
+  {
+    const double tolerances[] = {0, -0.0, -1e-9, NAN, INFINITY, 1};
+    for (k = 0; k < sizeof tolerances / sizeof tolerances[0]; ++k) {
+      p = problem_of(f, PNP_IMAGE_BEARINGS);
+      pnp_options_default(&o);
+      o.tolerance = tolerances[k];
+      expect_both(&p, &o, PNP_ERR_INVALID_TOLERANCE, "tolerance", "tolerance is", __LINE__);
+    }
+  }
+
+  g_section = "validation: duplicates, coincident and antipodal rays, zero bearing";
+  {
+    const struct {
+      size_t a, b;
+      double scale; /* bearings b = scale * a; 0: object point b = a */
+      pnp_status_t status;
+      const char* mentions;
+    } cases[] = {{0, 1, 0, PNP_ERR_COINCIDENT_POINTS, "object_points[0] and object_points[1] coincide"},
+                 {1, 2, 0, PNP_ERR_COINCIDENT_POINTS, "object_points[1] and object_points[2]"},
+                 {0, 2, 1, PNP_ERR_COINCIDENT_RAYS, "points 0 and 2 coincide"},
+                 {1, 2, 3.5, PNP_ERR_COINCIDENT_RAYS, "points 1 and 2 coincide"},
+                 {0, 1, -2, PNP_ERR_COINCIDENT_RAYS, "antipodal"}};
+    for (k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
+      p = problem_of(f, PNP_IMAGE_BEARINGS);
+      memcpy(M, f->M, sizeof M);
+      memcpy(I, f->bearings, sizeof I);
+      for (i = 0; i < 3; ++i) {
+        if (cases[k].scale == 0) M[3 * cases[k].b + i] = M[3 * cases[k].a + i];
+        else I[3 * cases[k].b + i] = cases[k].scale * I[3 * cases[k].a + i];
+      }
+      p.object_points = M;
+      p.image_points = I;
+      expect_both(&p, NULL, cases[k].status, "coincidence", cases[k].mentions, __LINE__);
+    }
+    for (i = 0; i < 3; ++i) {
+      p = problem_of(f, PNP_IMAGE_BEARINGS);
+      memcpy(I, f->bearings, sizeof I);
+      I[3 * i] = I[3 * i + 1] = I[3 * i + 2] = 0;
+      p.image_points = I;
+      snprintf(mention, sizeof mention, "bearings[%zu] is the zero vector", i);
+      expect_both(&p, NULL, PNP_ERR_INVALID_INPUT, "zero bearing", mention, __LINE__);
+    }
+  }
+
+  g_section = "validation: buffers of capacity 0 and 1 with NULL arrays";
+  p = problem_of(f, PNP_IMAGE_BEARINGS);
+  memset(&fr.result, 0, sizeof fr.result);
+  CHECK_STATUS(pnp_solve(&p, NULL, &fr.result), PNP_ERR_BUFFER_TOO_SMALL); /* capacity 0, NULL: a size query */
+  CHECK(fr.result.rotation.count == 4 && fr.result.orthogonal.count == 8, "size query counts %zu %zu",
+        fr.result.rotation.count, fr.result.orthogonal.count);
+  CHECK(strstr(fr.result.message, "result->rotation needs 4") != NULL, "size query message \"%s\"", fr.result.message);
+  memset(&fr.result, 0, sizeof fr.result);
+  fr.result.orthogonal.capacity = 1;
+  CHECK_STATUS(pnp_solve(&p, NULL, &fr.result), PNP_ERR_NULL_POINTER);
+  CHECK(strstr(fr.result.message, "result->orthogonal.solutions is NULL") != NULL, "capacity 1: \"%s\"",
+        fr.result.message);
+  CHECK_STATUS(pnp_solve(&p, NULL, NULL), PNP_ERR_NULL_POINTER);
+}
+
+/* The calls without a message: conversions, rays, the fast P3P and its batch, the depth ratios, the atlas. */
+static void check_validation_calls(const fixture* f) {
+  double rays[9], depths[3], distances[3], R[36], t[12], out[9], out3[3], roots[4], coefficients[10];
+  unsigned char counts[4];
+  size_t count, rows, k;
+  pnp_problem_t p;
+
+  g_section = "validation: the conversions";
+  rays_of(f, PNP_IMAGE_BEARINGS, rays);
+  for (k = 0; k < 3; ++k) depths[k] = distances[k] = 2;
+  {
+    /* Each bad input in turn, for each conversion: which array, where, what value. */
+    enum { RAYS, VALUES, POINTS, ROT, TRANS };
+    const struct {
+      int array;
+      size_t index;
+      double value;
+      pnp_status_t status;
+    } bad[] = {{RAYS, 4, NAN, PNP_ERR_NOT_FINITE},     {RAYS, 8, INFINITY, PNP_ERR_NOT_FINITE},
+               {VALUES, 1, NAN, PNP_ERR_NOT_FINITE},   {VALUES, 2, -INFINITY, PNP_ERR_NOT_FINITE},
+               {POINTS, 0, NAN, PNP_ERR_NOT_FINITE},   {ROT, 5, NAN, PNP_ERR_NOT_FINITE},
+               {TRANS, 2, INFINITY, PNP_ERR_NOT_FINITE}};
+    for (k = 0; k < sizeof bad / sizeof bad[0]; ++k) {
+      double r[9], v[3], m[9], rr[9], tt[3];
+      pnp_status_t s1, s2, s3, s4;
+      memcpy(r, rays, sizeof r);
+      memcpy(v, depths, sizeof v);
+      memcpy(m, f->M, sizeof m);
+      memcpy(rr, f->R, sizeof rr);
+      memcpy(tt, f->t, sizeof tt);
+      if (bad[k].array == RAYS) r[bad[k].index] = bad[k].value;
+      if (bad[k].array == VALUES) v[bad[k].index] = bad[k].value;
+      if (bad[k].array == POINTS) m[bad[k].index] = bad[k].value;
+      if (bad[k].array == ROT) rr[bad[k].index] = bad[k].value;
+      if (bad[k].array == TRANS) tt[bad[k].index] = bad[k].value;
+      s1 = pnp_distances_from_depths(3, r, v, out3);
+      s2 = pnp_depths_from_distances(3, r, v, out3);
+      s3 = pnp_depths_from_pose(3, m, r, rr, tt, out3);
+      s4 = pnp_pose_from_depths(3, m, r, v, out, out3);
+      if (bad[k].array == RAYS || bad[k].array == VALUES) {
+        CHECK(s1 == bad[k].status && s2 == bad[k].status, "case %zu: distances_from_depths %s, depths_from_distances %s",
+              k, pnp_status_name(s1), pnp_status_name(s2));
+        CHECK(s4 == bad[k].status, "case %zu: pose_from_depths %s", k, pnp_status_name(s4));
+      }
+      if (bad[k].array != VALUES)
+        CHECK(s3 == bad[k].status, "case %zu: depths_from_pose %s", k, pnp_status_name(s3));
+    }
+    /* A zero ray where the call divides by |m_i|; n = 0 converts nothing; n beyond the limit. */
+    memcpy(out, rays, sizeof out);
+    out[3] = out[4] = out[5] = 0;
+    CHECK_STATUS(pnp_depths_from_distances(3, out, distances, out3), PNP_ERR_INVALID_INPUT);
+    CHECK_STATUS(pnp_depths_from_pose(3, f->M, out, f->R, f->t, out3), PNP_ERR_INVALID_INPUT);
+    CHECK_STATUS(pnp_distances_from_depths(3, out, depths, out3), PNP_OK); /* |x| |0| = 0 is defined */
+    CHECK_STATUS(pnp_distances_from_depths(0, rays, depths, out3), PNP_OK);
+    CHECK_STATUS(pnp_distances_from_depths(PNP_MAX_POINTS + 1, rays, depths, out3), PNP_ERR_INVALID_COUNT);
+    CHECK_STATUS(pnp_depths_from_distances(3, rays, NULL, out3), PNP_ERR_NULL_POINTER);
+    CHECK_STATUS(pnp_pose_from_depths(2, f->M, rays, depths, out, out3), PNP_ERR_INVALID_COUNT);
+    /* The mirror: NaN, and a collinear triangle (no plane). */
+    memcpy(out, f->M, sizeof out);
+    out[7] = NAN;
+    CHECK_STATUS(pnp_mirror_pose(out, f->R, f->t, R, t), PNP_ERR_NOT_FINITE);
+    for (k = 0; k < 3; ++k) out[6 + k] = 2 * f->M[3 + k] - f->M[k];
+    CHECK_STATUS(pnp_mirror_pose(out, f->R, f->t, R, t), PNP_ERR_DEGENERATE_CONFIGURATION);
+    CHECK_STATUS(pnp_mirror_pose(f->M, f->R, f->t, R, NULL), PNP_ERR_NULL_POINTER);
+  }
+
+  g_section = "validation: pnp_rays";
+  p = grid_problem(GRID_N, PNP_IMAGE_NORMALIZED); /* beyond PNP_MAX_SOLVE_POINTS: the rays are O(n) */
+  {
+    static double many[3 * GRID_N];
+    CHECK_STATUS(pnp_rays(&p, many, 3 * GRID_N), PNP_OK);
+    CHECK(many[3 * 4999 + 2] == 1, "ray 4999 z %g", many[3 * 4999 + 2]);
+    CHECK_STATUS(pnp_rays(&p, many, 3 * GRID_N - 1), PNP_ERR_BUFFER_TOO_SMALL);
+    CHECK_STATUS(pnp_rays(&p, NULL, 0), PNP_ERR_NULL_POINTER);
+    p.n = 2;
+    CHECK_STATUS(pnp_rays(&p, many, 3 * GRID_N), PNP_ERR_INVALID_COUNT);
+    p.n = PNP_MAX_POINTS + 1;
+    CHECK_STATUS(pnp_rays(&p, many, 3 * GRID_N), PNP_ERR_INVALID_COUNT);
+    p = grid_problem(3, PNP_IMAGE_NORMALIZED);
+    g_grid_image[3] = NAN;
+    CHECK_STATUS(pnp_rays(&p, many, 9), PNP_ERR_NOT_FINITE);
+  }
+
+  g_section = "validation: pnp_p3p and pnp_p3p_batch";
+  {
+    const struct {
+      size_t index; /* into the 18 doubles: M then bearings */
+      double value; /* NAN, INFINITY, or 0 for a zero bearing (bearing index) */
+      pnp_status_t status;
+    } bad[] = {{1, NAN, PNP_ERR_NOT_FINITE}, {11, INFINITY, PNP_ERR_NOT_FINITE}, {12, 0, PNP_ERR_INVALID_INPUT}};
+    double in[18];
+    for (k = 0; k < sizeof bad / sizeof bad[0]; ++k) {
+      memcpy(in, f->M, sizeof f->M);
+      memcpy(in + 9, f->bearings, sizeof f->bearings);
+      if (bad[k].value == 0) in[bad[k].index] = in[bad[k].index + 1] = in[bad[k].index + 2] = 0;
+      else in[bad[k].index] = bad[k].value;
+      count = 7;
+      CHECK_STATUS(pnp_p3p(in, in + 9, R, t, &count), bad[k].status);
+      CHECK(count == 0, "case %zu: count %zu", k, count);
+    }
+    memcpy(in, f->M, sizeof f->M);
+    memcpy(in + 9, f->bearings, sizeof f->bearings);
+    for (k = 0; k < 3; ++k) in[9 + 6 + k] = -in[9 + k]; /* m3 = -m1 */
+    CHECK_STATUS(pnp_p3p(in, in + 9, R, t, &count), PNP_ERR_COINCIDENT_RAYS);
+    for (k = 0; k < 3; ++k) in[3 + k] = in[k]; /* M2 = M1 */
+    CHECK_STATUS(pnp_p3p(in, in + 9, R, t, &count), PNP_ERR_COINCIDENT_POINTS);
+    CHECK_STATUS(pnp_p3p_batch(0, NULL, NULL, NULL, NULL, NULL, 1), PNP_OK);
+    CHECK_STATUS(pnp_p3p_batch(PNP_P3P_MAX_BATCH + 1, f->M, f->bearings, R, t, counts, 1), PNP_ERR_INVALID_COUNT);
+    CHECK_STATUS(pnp_p3p_batch((size_t)-1, f->M, f->bearings, R, t, counts, 1), PNP_ERR_INVALID_COUNT);
+    CHECK_STATUS(pnp_p3p_batch(1, f->M, f->bearings, R, t, NULL, 1), PNP_ERR_NULL_POINTER);
+  }
+
+  g_section = "validation: the depth ratios";
+  memset(coefficients, 0, sizeof coefficients);
+  coefficients[0] = -1;
+  coefficients[2] = 1; /* y^2 - 1 */
+  coefficients[5] = -1;
+  coefficients[6] = 1; /* y - 1 */
+  {
+    const pnp_status_t st = pnp_common_depth_ratios(coefficients, 2, NULL, 0, &count); /* a size query */
+    CHECK((st == PNP_OK && count == 0) || (st == PNP_ERR_BUFFER_TOO_SMALL && count >= 1 && count <= 4),
+          "size query: %s, count %zu", pnp_status_name(st), count);
+  }
+  CHECK_STATUS(pnp_common_depth_ratios(coefficients, 2, roots, 4, &count), PNP_OK);
+  coefficients[7] = NAN;
+  CHECK_STATUS(pnp_common_depth_ratios(coefficients, 2, roots, 4, &count), PNP_ERR_NOT_FINITE);
+  coefficients[7] = 0;
+  CHECK_STATUS(pnp_common_depth_ratios(coefficients, PNP_MAX_POINTS + 1, roots, 4, &count), PNP_ERR_INVALID_COUNT);
+  CHECK_STATUS(pnp_common_depth_ratios(NULL, 2, roots, 4, &count), PNP_ERR_NULL_POINTER);
+  CHECK_STATUS(pnp_common_depth_ratios(coefficients, 2, NULL, 1, &count), PNP_ERR_NULL_POINTER);
+  p = grid_problem(1416, PNP_IMAGE_NORMALIZED); /* (n-1)(n-2)/2 = 1000405 rows */
+  CHECK_STATUS(pnp_depth_ratio_quartics(&p, NULL, NULL, 0, &rows), PNP_ERR_INVALID_COUNT);
+  p = grid_problem(3, PNP_IMAGE_NORMALIZED);
+  CHECK_STATUS(pnp_depth_ratio_quartics(&p, NULL, NULL, 0, &rows), PNP_ERR_INVALID_COUNT);
+  CHECK_STATUS(pnp_depth_ratio_quartics(&p, NULL, NULL, 0, NULL), PNP_ERR_NULL_POINTER);
+
+  g_section = "validation: the atlas";
+  {
+    const double origin[3] = {-2, -2, 2}, su[3] = {1, 0, 0}, sv[3] = {0, 1, 0}, bad_origin[3] = {0, NAN, 2};
+    CHECK_STATUS(pnp_solution_count_atlas(f->M, origin, su, sv, 2, 2, 1e-9, NULL, 0), PNP_ERR_BUFFER_TOO_SMALL);
+    CHECK_STATUS(pnp_solution_count_atlas(f->M, origin, su, sv, 2, 2, 1e-9, NULL, 1), PNP_ERR_NULL_POINTER);
+    CHECK_STATUS(pnp_solution_count_atlas(f->M, origin, su, sv, 2, 2, 1e-9, counts, 3), PNP_ERR_BUFFER_TOO_SMALL);
+    CHECK_STATUS(pnp_solution_count_atlas(f->M, origin, su, sv, 2, 2, 1e-9, counts, 4), PNP_OK);
+    CHECK_STATUS(pnp_solution_count_atlas(f->M, origin, su, sv, 0, 2, 1e-9, counts, 4), PNP_ERR_INVALID_COUNT);
+    CHECK_STATUS(pnp_solution_count_atlas(f->M, origin, su, sv, PNP_MAX_ATLAS_SIDE + 1, 1, 1e-9, counts, 4),
+                 PNP_ERR_INVALID_COUNT);
+    CHECK_STATUS(pnp_solution_count_atlas(f->M, bad_origin, su, sv, 2, 2, 1e-9, counts, 4), PNP_ERR_NOT_FINITE);
+    CHECK_STATUS(pnp_solution_count_atlas(f->M, origin, su, sv, 2, 2, NAN, counts, 4), PNP_ERR_INVALID_TOLERANCE);
+    CHECK_STATUS(pnp_solution_count_atlas(f->M, origin, su, sv, 2, 2, 0, counts, 4), PNP_ERR_INVALID_TOLERANCE);
+    CHECK_STATUS(pnp_solution_count_atlas(f->M, origin, su, sv, 2, 2, 1, counts, 4), PNP_ERR_INVALID_TOLERANCE);
+  }
+}
+
+/* The known gap of issue 6: NULL options used threshold 2 for every kind, 2 normalized units or 2 rad,
+ * which takes every point. Now the default follows the kind. */
+static void check_validation_ransac(void) {
+  ransac_scene s;
+  pnp_problem_t p;
+  pnp_ransac_options_t o, kind_default;
+  pnp_ransac_result_t r;
+  unsigned char mask[RANSAC_N];
+  size_t k, i;
+  const pnp_image_kind_t kinds[] = {PNP_IMAGE_PIXELS, PNP_IMAGE_NORMALIZED, PNP_IMAGE_BEARINGS};
+  const double thresholds[] = {PNP_RANSAC_THRESHOLD_PX, PNP_RANSAC_THRESHOLD_NORMALIZED, PNP_RANSAC_THRESHOLD_NORMALIZED};
+
+  g_section = "validation: ransac defaults per image kind";
+  CHECK(PNP_RANSAC_THRESHOLD_PX == 2.0 && PNP_RANSAC_THRESHOLD_NORMALIZED == 0.0025, "%s", "default thresholds");
+  for (k = 0; k < 3; ++k) {
+    size_t wrong = 0;
+    CHECK_STATUS(pnp_ransac_options_for_kind(kinds[k], &kind_default), PNP_OK);
+    CHECK(kind_default.threshold == thresholds[k] && kind_default.confidence == 0.999 &&
+              kind_default.max_iterations == 10000 && kind_default.seed == 0,
+          "kind %d: threshold %g", (int)kinds[k], kind_default.threshold);
+    make_ransac_scene(&s, kinds[k]);
+    p = ransac_problem(&s);
+    memset(mask, 0xEE, sizeof mask);
+    CHECK_STATUS(pnp_ransac(&p, NULL, &r, mask), PNP_OK);
+    for (i = 0; i < RANSAC_N; ++i) wrong += (size_t)(mask[i] != !is_outlier(i));
+    CHECK(wrong == 0 && r.inlier_count == RANSAC_N - RANSAC_N / 4, "kind %d, NULL options: %zu inliers, %zu wrong",
+          (int)kinds[k], r.inlier_count, wrong);
+    /* The pixel default of pnp_ransac_options_default, 2, on the other kinds: the trap NULL now avoids. */
+    if (kinds[k] != PNP_IMAGE_PIXELS) {
+      pnp_ransac_options_default(&o);
+      if (pnp_ransac(&p, &o, &r, mask) == PNP_OK)
+        CHECK(r.inlier_count > RANSAC_N - RANSAC_N / 4, "kind %d, threshold 2: %zu inliers", (int)kinds[k],
+              r.inlier_count);
+    }
+  }
+  CHECK_STATUS(pnp_ransac_options_for_kind(PNP_IMAGE_NONE, &o), PNP_ERR_INVALID_INPUT);
+  CHECK_STATUS(pnp_ransac_options_for_kind((pnp_image_kind_t)9, &o), PNP_ERR_INVALID_INPUT);
+  CHECK_STATUS(pnp_ransac_options_for_kind(PNP_IMAGE_PIXELS, NULL), PNP_ERR_NULL_POINTER);
+
+  g_section = "validation: ransac options out of range";
+  {
+    const struct {
+      pnp_image_kind_t kind;
+      double threshold, confidence;
+      size_t max_iterations;
+      const char* mentions;
+    } bad[] = {{PNP_IMAGE_BEARINGS, 3.2, 0.999, 100, "below pi"},
+               {PNP_IMAGE_BEARINGS, 0, 0.999, 100, "threshold is 0"},
+               {PNP_IMAGE_NORMALIZED, -1e-3, 0.999, 100, "threshold is -0.001"},
+               {PNP_IMAGE_NORMALIZED, 0.0025, NAN, 100, "confidence is nan"},
+               {PNP_IMAGE_PIXELS, 2, 1.5, 100, "confidence is 1.5"},
+               {PNP_IMAGE_PIXELS, 2, 0.999, 0, "max_iterations is 0"}};
+    for (k = 0; k < sizeof bad / sizeof bad[0]; ++k) {
+      make_ransac_scene(&s, bad[k].kind);
+      p = ransac_problem(&s);
+      CHECK_STATUS(pnp_ransac_options_for_kind(bad[k].kind, &o), PNP_OK);
+      o.threshold = bad[k].threshold;
+      o.confidence = bad[k].confidence;
+      o.max_iterations = bad[k].max_iterations;
+      CHECK_STATUS(pnp_ransac(&p, &o, &r, NULL), PNP_ERR_INVALID_INPUT);
+      CHECK(strstr(r.message, bad[k].mentions) != NULL, "case %zu: message \"%s\" lacks \"%s\"", k, r.message,
+            bad[k].mentions);
+    }
+    make_ransac_scene(&s, PNP_IMAGE_PIXELS);
+    p = ransac_problem(&s);
+    p.n = PNP_MAX_POINTS + 1;
+    CHECK_STATUS(pnp_ransac(&p, NULL, &r, NULL), PNP_ERR_INVALID_COUNT);
+    CHECK(strstr(r.message, "problem->n") != NULL, "n too large: \"%s\"", r.message);
+    p.n = RANSAC_N;
+    s.M[3 * 5 + 1] = NAN;
+    CHECK_STATUS(pnp_ransac(&p, NULL, &r, NULL), PNP_ERR_NOT_FINITE);
+    CHECK(strstr(r.message, "object_points[5][1] is NaN") != NULL, "NaN: \"%s\"", r.message);
+  }
+}
+
 int main(void) {
   fixture f;
   make_equilateral(&f);
@@ -1767,6 +2201,9 @@ int main(void) {
   check_atlas();
   check_ransac();
   check_p3p_fast();
+  check_validation_problems(&f);
+  check_validation_calls(&f);
+  check_validation_ransac();
   printf("%d passed, %d failed\n", g_passed, g_failed);
   return g_failed == 0 ? 0 : 1;
 }

@@ -364,3 +364,98 @@ TEST_CASE("cli: examples/ransac.jsonl gives the ordinary sets and a ransac objec
   REQUIRE(ransac.at("rms_px").get<double>() < 1.6);
   REQUIRE(ransac.at("residual").get<double>() < 0.01);
 }
+
+// Every kind of bad line in one file, the first one malformed (so the reader first tries the
+// whole input as one document): each bad line gets its error line, in order, naming the place,
+// and every good line between them is still solved.
+TEST_CASE("cli: every kind of bad line gets its error, and every other line is solved", "[cli]") {
+  const std::string good =
+      R"({"id":"good","object_points":[[1,0,0],[-0.5,0.8660254037844386,0],[-0.5,-0.8660254037844386,0]],)"
+      R"("image_points":[[0.5,0],[-0.25,-0.4330127018922193],[-0.25,0.4330127018922193]]})";
+  std::string many_rows = R"({"id":"many","object_points":[)";
+  for (int i = 0; i < 1100000; ++i) many_rows += "[0,0,0],";
+  many_rows += "[0,0,0]]}";
+  std::string n4097 = R"({"id":"n4097","object_points":[)", images = "[";
+  for (int i = 0; i < 4097; ++i) {
+    n4097 += (i ? "," : "") + std::string("[") + std::to_string(i % 61) + "," + std::to_string(i / 61) + ",5]";
+    images += (i ? "," : "") + std::string("[") + std::to_string(0.2 * (i % 61)) + "," + std::to_string(0.2 * (i / 61)) + "]";
+  }
+  n4097 += "],\"image_points\":" + images + "]}";
+  const struct {
+    std::string line;
+    std::string code;     // "" for a solved line, "skip" for a line with no output
+    std::string mentions;  // in the message
+  } lines[] = {
+      {R"({"id":"malformed", "object_points": [[1, 2, 3]] oops)", "parse_error", "line 1, column"},
+      {good, "", ""},
+      {"", "skip", ""},
+      {" \t\r", "skip", ""},
+      {std::string("{\"id\":\"nul\0byte\"}", 17), "parse_error", "line 5,"},
+      {good, "", ""},
+      {"{\"id\":\"\xff\xfe\"}", "parse_error", "ill-formed UTF-8"},
+      {"\xc3\x28", "parse_error", "line 8,"},
+      {good, "", ""},
+      {many_rows, "invalid_input", "object_points[1048575]"},
+      {std::string(100, '[') + std::string(100, ']'), "invalid_input", "64 deep"},
+      {good, "", ""},
+      {n4097, "invalid_count", "object_points has 4097 points"},
+      {R"({"id":"nan","object_points":[[1,0,0],[0,1,0],[0,0,1]],"image_points":[[0,0],[1e400,0],[0,1]]})",
+       "not_finite", "image_points[1][0]"},
+      {R"([1,2)", "parse_error", "line 15,"},
+      {good, "", ""},
+  };
+  std::string text;
+  for (const auto& l : lines) text += l.line + "\n";
+  TempDir dir;
+  const std::string file = dir.write("mixed.jsonl", text);
+  const Run r = run(cli() + " solve " + quote(file));
+  REQUIRE_STATUS(r, 1);
+  const std::vector<Json> results = r.results();
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < sizeof lines / sizeof lines[0]; ++i) {
+    if (lines[i].code == "skip") continue;
+    INFO("input line " << i + 1 << ", result " << k);
+    REQUIRE(k < results.size());
+    const Json& j = results[k++];
+    INFO(j.dump().substr(0, 400));
+    if (lines[i].code.empty()) {
+      REQUIRE_FALSE(j.contains("error"));
+      REQUIRE(j.at("id") == "good");
+      REQUIRE(j.at("rotation").at("count") == 4);
+    } else {
+      REQUIRE(j.at("error").at("code") == lines[i].code);
+      REQUIRE_THAT(j.at("error").at("message").get<std::string>(), Catch::Contains(lines[i].mentions));
+    }
+  }
+  REQUIRE(k == results.size());
+}
+
+// A line beyond the 64 MiB limit is refused as it is read (never held whole), and the lines after
+// it are solved.
+TEST_CASE("cli: a line longer than 64 MiB is an error line, fast, and the next line is solved", "[cli]") {
+  const std::string good =
+      R"({"id":"good","object_points":[[1,0,0],[-0.5,0.8660254037844386,0],[-0.5,-0.8660254037844386,0]],)"
+      R"("image_points":[[0.5,0],[-0.25,-0.4330127018922193],[-0.25,0.4330127018922193]]})";
+  TempDir dir;
+  const fs::path file = dir.path / "huge.jsonl";
+  {
+    std::ofstream out(file, std::ios::binary);
+    out << good << "\n" << R"({"id":"huge","object_points":[)";
+    const std::string chunk = [] {
+      std::string c;
+      for (int i = 0; i < 4096; ++i) c += "[0,0,0],";
+      return c;
+    }();
+    for (std::size_t written = 0; written < (std::size_t{65} << 20); written += chunk.size()) out << chunk;
+    out << "[0,0,0]]}\n" << good << "\n";
+  }
+  const Run r = run(cli() + " solve " + quote(file.string()));
+  REQUIRE_STATUS(r, 1);
+  const std::vector<Json> results = r.results();
+  REQUIRE(results.size() == 3);
+  REQUIRE(results[0].at("id") == "good");
+  REQUIRE(results[1].at("error").at("code") == "invalid_input");
+  REQUIRE_THAT(results[1].at("error").at("message").get<std::string>(), Catch::Contains("line 2 is longer than"));
+  REQUIRE(results[2].at("id") == "good");
+  REQUIRE_FALSE(results[2].contains("error"));
+}

@@ -1,6 +1,7 @@
 // The JSON interchange layer (cli/json_io.hpp): shapes of results, round trips, error messages.
 #include <catch2/catch.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -1008,4 +1009,58 @@ TEST_CASE("json: with ransac the result adds a ransac object last, equal to the 
     if (pixels) require_same(robust.at("rms_px").get<double>(), *r.rms_px, "rms_px");
     require_same(robust.at("residual").get<double>(), r.residual, "residual");
   }
+}
+
+// The limits of one JSON text (issue 6): checked on the stream of values, before anything of that
+// size is built, and named; malformed text stays a parse error whatever its size.
+TEST_CASE("json: text beyond the limits is refused before it is built, and names where", "[json]") {
+  std::string rows = R"({"id":"big","object_points":[)";
+  for (std::size_t i = 0; i < pnpkit::json::kMaxValues / 4 + 10; ++i) rows += "[0,0,0],";
+  const std::string too_many = rows + "[0,0,0]]}";
+  const std::string malformed_and_big = rows + "[0,0,0]] oops}";
+  const struct {
+    std::string text;
+    pnpkit::Status status;
+    std::string mentions;
+  } cases[] = {
+      {too_many, pnpkit::Status::invalid_input, "more than 4194304 JSON values"},
+      {too_many, pnpkit::Status::invalid_input, "object_points[1048575]"},
+      {malformed_and_big, pnpkit::Status::parse_error, "parse error at line 1"},
+      {std::string(65, '[') + std::string(65, ']'), pnpkit::Status::invalid_input, "more than 64 deep"},
+      {R"({"a":)" + std::string(70, '[') + std::string(70, ']') + "}", pnpkit::Status::invalid_input, "at a[0][0]"},
+      {std::string(70, '['), pnpkit::Status::parse_error, "parse error at line 1"},  // malformed, and deep
+      {std::string(pnpkit::json::kMaxTextBytes + 1, ' '), pnpkit::Status::invalid_input, "67108865 bytes"},
+      {"", pnpkit::Status::parse_error, "parse error at line 1"},
+      {std::string("{\"id\":\"a\0b\"}", 12), pnpkit::Status::parse_error, "U+0000"},
+      {"{\"id\":\"\xc0\xaf\"}", pnpkit::Status::parse_error, "ill-formed UTF-8"},
+      {"[1, 2", pnpkit::Status::parse_error, "line 1, column"},
+  };
+  for (const auto& c : cases) {
+    INFO("text of " << c.text.size() << " bytes: " << c.text.substr(0, 60));
+    const auto t0 = std::chrono::steady_clock::now();
+    const pnpkit::Outcome<pnpkit::json::Json> o = pnpkit::json::parse_text(c.text);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    INFO(o.error.message);
+    CHECK(o.error.status == c.status);
+    CHECK_THAT(o.error.message, Catch::Contains(c.mentions));
+    CHECK(seconds < 5);
+  }
+  // Right at the limit of depth a problem's arrays are still read (a problem needs 3 levels).
+  CHECK(pnpkit::json::parse_text(std::string(64, '[') + std::string(64, ']')).ok());
+}
+
+// n beyond what solve takes, through the JSON pipeline: the core's invalid_count, named.
+TEST_CASE("json: n above the solve limit is invalid_count naming object_points", "[json]") {
+  nlohmann::json p;
+  p["id"] = "big";
+  p["object_points"] = nlohmann::json::array();
+  p["image_points"] = nlohmann::json::array();
+  for (int i = 0; i <= pnpkit::kMaxSolvePoints; ++i) {
+    p["object_points"].push_back({i % 61, i / 61, 5});
+    p["image_points"].push_back({0.2 * (i % 61), 0.2 * (i / 61)});
+  }
+  const nlohmann::json out = nlohmann::json::parse(pnpkit::json::to_line(pnpkit::json::solve_json(p)));
+  CHECK(out.at("id") == "big");
+  CHECK(out.at("error").at("code") == "invalid_count");
+  CHECK_THAT(out.at("error").at("message").get<std::string>(), Catch::Contains("object_points has 4097 points"));
 }

@@ -18,6 +18,9 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
+
+#include "normalize.hpp"
 #include "parallel.hpp"
 #include "pnpkit/pnpkit.hpp"
 
@@ -53,6 +56,10 @@ static_assert(PNP_MESSAGE_CAPACITY >= 2, "PNP_MESSAGE_CAPACITY");
 static_assert(PNP_MAX_DEPTH_RATIOS == 4, "a quartic has at most 4 roots");
 static_assert(PNP_P3P_MAX_POSES == 4, "P3PPoses holds 4 (Theorem 1)");
 static_assert(std::numeric_limits<unsigned long long>::digits == 64, "pnp_ransac_options_t.seed is a 64-bit seed");
+static_assert(PNP_MAX_POINTS == pnpkit::kMaxPoints, "PNP_MAX_POINTS");
+static_assert(PNP_MAX_SOLVE_POINTS == pnpkit::kMaxSolvePoints, "PNP_MAX_SOLVE_POINTS");
+static_assert(PNP_RANSAC_THRESHOLD_PX == pnpkit::kRansacThresholdPx, "PNP_RANSAC_THRESHOLD_PX");
+static_assert(PNP_RANSAC_THRESHOLD_NORMALIZED == pnpkit::kRansacThresholdNormalized, "PNP_RANSAC_THRESHOLD_NORMALIZED");
 
 namespace {
 
@@ -60,11 +67,12 @@ using pnpkit::Mat3;
 using pnpkit::Vec2;
 using pnpkit::Vec3;
 
-// The largest n any call accepts. It only guards against absurd counts (a garbage or negative n
-// converted to size_t) before vectors are built; the C++ API decides which n it supports.
-constexpr std::size_t kMaxPoints = 1000000;
+// The largest n any call accepts (PNP_MAX_POINTS), checked before vectors are built: it also catches
+// a garbage or negative n converted to size_t. The calls that build n x n matrices are limited
+// further by the C++ API (PNP_MAX_SOLVE_POINTS), with its message.
+constexpr std::size_t kMaxPoints = PNP_MAX_POINTS;
 // A distance problem reads two n x n matrices, so its guard is on the number of entries.
-constexpr std::size_t kMaxDistancePoints = 1000;
+constexpr std::size_t kMaxDistancePoints = PNP_MAX_DISTANCE_POINTS;
 
 // A failure on its way to the caller: a status and, where the call has one, a message.
 struct Failure {
@@ -264,6 +272,29 @@ void from_family(const std::optional<pnpkit::Family>& family, pnp_family_t& out)
 }
 
 // ---- Arguments ----
+
+// A C image kind with images (not PNP_IMAGE_NONE) as the C++ one; nullopt for any other value.
+std::optional<pnpkit::ImageKind> image_kind_of(int kind) {
+  switch (kind) {
+    case PNP_IMAGE_NORMALIZED: return pnpkit::ImageKind::normalized;
+    case PNP_IMAGE_PIXELS: return pnpkit::ImageKind::pixels;
+    case PNP_IMAGE_BEARINGS: return pnpkit::ImageKind::bearings;
+    default: return std::nullopt;
+  }
+}
+
+bool all_finite(const double* v, std::size_t count) {
+  for (std::size_t i = 0; i < count; ++i)
+    if (!std::isfinite(v[i])) return false;
+  return true;
+}
+
+// No ray of 3n doubles is the zero vector.
+bool no_zero_ray(const double* rays, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i)
+    if (rays[3 * i] == 0 && rays[3 * i + 1] == 0 && rays[3 * i + 2] == 0) return false;
+  return true;
+}
 
 pnp_status_t check_count(std::size_t n, const char* what, std::string& message) {
   if (n > kMaxPoints) {
@@ -622,9 +653,11 @@ pnp_status_t solve_impl(const pnp_problem_t* problem, const pnp_options_t* optio
 
 // options (NULL: the defaults) -> pnpkit::RansacOptions. Only what the C types allow and the C++
 // ones cannot hold is checked here; the value checks are ransac()'s.
-bool to_ransac_options(const pnp_ransac_options_t* options, pnpkit::RansacOptions& out, Failure& failure) {
+bool to_ransac_options(const pnp_ransac_options_t* options, pnpkit::ImageKind kind, pnpkit::RansacOptions& out,
+                       Failure& failure) {
   pnp_ransac_options_t o;
   pnp_ransac_options_default(&o);
+  o.threshold = pnpkit::ransac_options_for(kind).threshold;  // NULL options: the kind's default
   if (options != nullptr) o = *options;
   constexpr auto kMostIterations = static_cast<std::size_t>(std::numeric_limits<int>::max());
   if (o.max_iterations > kMostIterations) {
@@ -644,11 +677,11 @@ pnp_status_t ransac_impl(const pnp_problem_t* problem, const pnp_ransac_options_
   Failure failure{PNP_OK, {}};
   CxxProblem cxx;
   pnpkit::RansacOptions opts;
-  if (!to_problem(problem, cxx, failure) || !to_ransac_options(options, opts, failure))
-    return report(result.message, failure);
+  if (!to_problem(problem, cxx, failure)) return report(result.message, failure);
   if (cxx.distance_only)
     return report(result.message, PNP_ERR_INVALID_INPUT,
                   "problem->image_kind is PNP_IMAGE_NONE: ransac needs object_points and an image side");
+  if (!to_ransac_options(options, cxx.problem.image_kind, opts, failure)) return report(result.message, failure);
   const pnpkit::Outcome<pnpkit::RansacResult> o = pnpkit::ransac(cxx.problem, opts);
   if (!o.ok()) return report(result.message, Failure{to_c(o.error.status), o.error.message});
   const pnpkit::RansacResult& r = o.value;
@@ -693,11 +726,13 @@ pnp_status_t rays_impl(const pnp_problem_t* problem, double* rays, std::size_t c
   if (capacity / 3 < problem->n) return PNP_ERR_BUFFER_TOO_SMALL;
   Failure failure{PNP_OK, {}};
   CxxProblem cxx;
-  pnpkit::Normalized normalized;
-  if (!to_problem(problem, cxx, failure) || !normalize_problem(cxx, pnpkit::Options{}, normalized, failure))
-    return failure.status;
-  if (normalized.rays.size() != problem->n) return PNP_ERR_INTERNAL;
-  for (std::size_t i = 0; i < problem->n; ++i) from_vec3(normalized.rays[i], rays + 3 * i);
+  if (!to_problem(problem, cxx, failure)) return failure.status;
+  // The rays alone, without the n x n matrices: n up to PNP_MAX_POINTS.
+  const pnpkit::Outcome<pnpkit::Normalized> normalized = pnpkit::detail::normalize_rays(cxx.problem, pnpkit::Options{});
+  if (!normalized.ok()) return to_c(normalized.error.status);
+  const std::vector<Vec3>& rays_out = normalized.value.rays;
+  if (rays_out.size() != problem->n) return PNP_ERR_INTERNAL;
+  for (std::size_t i = 0; i < problem->n; ++i) from_vec3(rays_out[i], rays + 3 * i);
   return PNP_OK;
 }
 
@@ -716,12 +751,6 @@ pnp_status_t normalized_with_points(const pnp_problem_t* problem, pnpkit::Normal
   if (cxx.distance_only) return PNP_ERR_INVALID_INPUT;
   if (!normalize_problem(cxx, pnpkit::Options{}, out, failure)) return failure.status;
   return PNP_OK;
-}
-
-bool all_finite(const double* v, std::size_t count) {
-  for (std::size_t i = 0; i < count; ++i)
-    if (!std::isfinite(v[i])) return false;
-  return true;
 }
 
 pnp_status_t family_pose_impl(const pnp_problem_t* problem, const pnp_family_t* family, double angle, double* R,
@@ -750,6 +779,9 @@ pnp_status_t depth_ratio_quartics_impl(const pnp_problem_t* problem, double* coe
   if (problem == nullptr || rows == nullptr) return PNP_ERR_NULL_POINTER;
   *rows = 0;
   if (capacity_rows > 0 && coefficients == nullptr) return PNP_ERR_NULL_POINTER;
+  // (n-1)(n-2)/2 rows: refuse more than PNP_MAX_POINTS before they are built.
+  if (problem->n >= 4 && problem->n <= kMaxPoints && (problem->n - 1) * (problem->n - 2) / 2 > kMaxPoints)
+    return PNP_ERR_INVALID_COUNT;
   Failure failure{PNP_OK, {}};
   CxxProblem cxx;
   pnpkit::Normalized normalized;
@@ -778,6 +810,7 @@ pnp_status_t common_depth_ratios_impl(const double* coefficients, std::size_t ro
   if ((rows > 0 && coefficients == nullptr) || (capacity > 0 && roots == nullptr)) return PNP_ERR_NULL_POINTER;
   std::string message;
   if (check_count(rows, "rows", message) != PNP_OK) return PNP_ERR_INVALID_COUNT;
+  if (rows > 0 && !all_finite(coefficients, 5 * rows)) return PNP_ERR_NOT_FINITE;
   pnpkit::DepthRatioQuartics q;
   q.coefficients.resize(rows);
   for (std::size_t k = 0; k < rows; ++k)
@@ -844,11 +877,20 @@ void pnp_options_default(pnp_options_t* options) {
 
 void pnp_ransac_options_default(pnp_ransac_options_t* options) {
   if (options == nullptr) return;
-  const pnpkit::RansacOptions defaults;
+  const pnpkit::RansacOptions defaults = pnpkit::ransac_options_for(pnpkit::ImageKind::pixels);
   options->threshold = defaults.threshold;
   options->confidence = defaults.confidence;
   options->max_iterations = static_cast<size_t>(defaults.max_iterations);
   options->seed = defaults.seed;
+}
+
+pnp_status_t pnp_ransac_options_for_kind(pnp_image_kind_t kind, pnp_ransac_options_t* options) {
+  if (options == nullptr) return PNP_ERR_NULL_POINTER;
+  const std::optional<pnpkit::ImageKind> k = image_kind_of(raw_enum(kind));
+  if (!k) return PNP_ERR_INVALID_INPUT;
+  pnp_ransac_options_default(options);
+  options->threshold = pnpkit::ransac_options_for(*k).threshold;
+  return PNP_OK;
 }
 
 const char* pnp_case_name(pnp_case_t c) { return pnpkit::case_name(static_cast<pnpkit::P3PCase>(raw_enum(c))); }
@@ -884,6 +926,7 @@ pnp_status_t pnp_distances_from_depths(size_t n, const double* rays, const doubl
     if (rays == nullptr || depths == nullptr || distances == nullptr) return PNP_ERR_NULL_POINTER;
     std::string message;
     if (check_count(n, "n", message) != PNP_OK) return PNP_ERR_INVALID_COUNT;
+    if (!all_finite(rays, 3 * n) || !all_finite(depths, n)) return PNP_ERR_NOT_FINITE;
     return copy_out(pnpkit::distances_from_depths(to_vec3s(rays, n), to_doubles(depths, n)), n, distances);
   });
 }
@@ -893,6 +936,8 @@ pnp_status_t pnp_depths_from_distances(size_t n, const double* rays, const doubl
     if (rays == nullptr || distances == nullptr || depths == nullptr) return PNP_ERR_NULL_POINTER;
     std::string message;
     if (check_count(n, "n", message) != PNP_OK) return PNP_ERR_INVALID_COUNT;
+    if (!all_finite(rays, 3 * n) || !all_finite(distances, n)) return PNP_ERR_NOT_FINITE;
+    if (!no_zero_ray(rays, n)) return PNP_ERR_INVALID_INPUT;  // x_i = X_i / |m_i|
     return copy_out(pnpkit::depths_from_distances(to_vec3s(rays, n), to_doubles(distances, n)), n, depths);
   });
 }
@@ -904,6 +949,9 @@ pnp_status_t pnp_depths_from_pose(size_t n, const double* object_points, const d
       return PNP_ERR_NULL_POINTER;
     std::string message;
     if (check_count(n, "n", message) != PNP_OK) return PNP_ERR_INVALID_COUNT;
+    if (!all_finite(object_points, 3 * n) || !all_finite(rays, 3 * n) || !all_finite(R, 9) || !all_finite(t, 3))
+      return PNP_ERR_NOT_FINITE;
+    if (!no_zero_ray(rays, n)) return PNP_ERR_INVALID_INPUT;  // divides by |m_i|^2
     return copy_out(pnpkit::depths_from_pose(to_vec3s(object_points, n), to_vec3s(rays, n), to_mat3(R), to_vec3(t)),
                     n, depths);
   });
@@ -917,6 +965,8 @@ pnp_status_t pnp_pose_from_depths(size_t n, const double* object_points, const d
     std::string message;
     if (check_count(n, "n", message) != PNP_OK) return PNP_ERR_INVALID_COUNT;
     if (n < 3) return PNP_ERR_INVALID_COUNT;  // (3.5) needs the first three points
+    if (!all_finite(object_points, 3 * n) || !all_finite(rays, 3 * n) || !all_finite(depths, n))
+      return PNP_ERR_NOT_FINITE;
     const pnpkit::Outcome<pnpkit::Pose> o =
         pnpkit::pose_from_depths(to_vec3s(object_points, n), to_vec3s(rays, n), to_doubles(depths, n));
     if (!o.ok()) return to_c(o.error.status);
@@ -931,11 +981,15 @@ pnp_status_t pnp_mirror_pose(const double triangle[9], const double R[9], const 
   return guarded(nullptr, [&] {
     if (triangle == nullptr || R == nullptr || t == nullptr || R_mirror == nullptr || t_mirror == nullptr)
       return PNP_ERR_NULL_POINTER;
+    if (!all_finite(triangle, 9) || !all_finite(R, 9) || !all_finite(t, 3)) return PNP_ERR_NOT_FINITE;
     const std::array<Vec3, 3> tri{to_vec3(triangle), to_vec3(triangle + 3), to_vec3(triangle + 6)};
+    // A collinear (or coincident) triangle spans no plane to reflect across.
+    if (!((tri[1] - tri[0]).cross(tri[2] - tri[0]).norm() > 0)) return PNP_ERR_DEGENERATE_CONFIGURATION;
     pnpkit::Pose pose;
     pose.R = to_mat3(R);
     pose.t = to_vec3(t);
     const pnpkit::Pose mirrored = pnpkit::mirror_pose(tri, pose);  // inputs are copied: outputs may alias them
+    if (!mirrored.R.allFinite() || !mirrored.t.allFinite()) return PNP_ERR_DEGENERATE_CONFIGURATION;
     from_mat3(mirrored.R, R_mirror);
     from_vec3(mirrored.t, t_mirror);
     return PNP_OK;
@@ -969,6 +1023,7 @@ pnp_status_t pnp_p3p(const double object_points[9], const double bearings[9], do
 pnp_status_t pnp_p3p_batch(size_t problems, const double* object_points, const double* bearings, double* R, double* t,
                            unsigned char* counts, unsigned threads) {
   if (problems == 0) return PNP_OK;
+  if (problems > PNP_P3P_MAX_BATCH) return PNP_ERR_INVALID_COUNT;
   if (object_points == nullptr || bearings == nullptr || R == nullptr || t == nullptr || counts == nullptr)
     return PNP_ERR_NULL_POINTER;
   return guarded(nullptr, [&] {
@@ -1054,11 +1109,14 @@ pnp_status_t pnp_solution_count_atlas(const double triangle[9], const double ori
                                       const double step_v[3], size_t columns, size_t rows, double tolerance,
                                       unsigned char* counts, size_t capacity) {
   return guarded(nullptr, [&] {
-    if (triangle == nullptr || origin == nullptr || step_u == nullptr || step_v == nullptr || counts == nullptr)
+    if (triangle == nullptr || origin == nullptr || step_u == nullptr || step_v == nullptr ||
+        (counts == nullptr && capacity > 0))
       return PNP_ERR_NULL_POINTER;
     if (columns == 0 || rows == 0 || columns > PNP_MAX_ATLAS_SIDE || rows > PNP_MAX_ATLAS_SIDE)
       return PNP_ERR_INVALID_COUNT;
-    if (capacity < columns * rows) return PNP_ERR_BUFFER_TOO_SMALL;
+    if (capacity < columns * rows) return PNP_ERR_BUFFER_TOO_SMALL;  // capacity 0, counts NULL: a size query
+    // "tolerance as pnp_options_t's": (0, 1), as pnp_solve checks it (the C++ call takes any positive one).
+    if (!(tolerance > 0 && tolerance < 1)) return PNP_ERR_INVALID_TOLERANCE;
     pnpkit::AtlasGrid grid;
     grid.triangle = {to_vec3(triangle), to_vec3(triangle + 3), to_vec3(triangle + 6)};
     grid.origin = to_vec3(origin);

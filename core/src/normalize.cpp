@@ -76,6 +76,11 @@ Outcome<Normalized> detail::normalize_rays(const Problem& problem, const Options
     os << "PnP needs at least 3 points; got " << n;
     return O::failure(Status::invalid_count, os.str());
   }
+  if (n > static_cast<size_t>(kMaxPoints)) {
+    std::ostringstream os;
+    os << "object_points has " << n << " points, more than the " << kMaxPoints << " any call takes";
+    return O::failure(Status::invalid_count, os.str());
+  }
   if (!check_finite(problem.object_points, "object_points", error) ||
       !check_finite(problem.image_points, "image_points", error) ||
       !check_finite(problem.bearings, "bearings", error))
@@ -97,6 +102,9 @@ Outcome<Normalized> detail::normalize_rays(const Problem& problem, const Options
         return O::failure(Status::not_finite, std::string("intrinsics.") + names[i] + " is not finite");
     if (!(K.fx > 0)) return O::failure(Status::invalid_intrinsics, "intrinsics.fx is " + number(K.fx) + "; it must be positive");
     if (!(K.fy > 0)) return O::failure(Status::invalid_intrinsics, "intrinsics.fy is " + number(K.fy) + "; it must be positive");
+    // A denormal focal length: K is invertible, but not in doubles.
+    if (!std::isfinite(1 / K.fx)) return O::failure(Status::invalid_intrinsics, "intrinsics.fx is " + number(K.fx) + "; it is too small to invert");
+    if (!std::isfinite(1 / K.fy)) return O::failure(Status::invalid_intrinsics, "intrinsics.fy is " + number(K.fy) + "; it is too small to invert");
     // m = K^-1 (u, v, 1): K is upper triangular, so back-substitute, by the reciprocals (a division
     // per point costs more than the rest of the loop).
     const double inverse_fx = 1 / K.fx, inverse_fy = 1 / K.fy;
@@ -124,6 +132,16 @@ Outcome<Normalized> detail::normalize_rays(const Problem& problem, const Options
 
 Outcome<Normalized> normalize(const Problem& problem, const Options& options) {
   using O = Outcome<Normalized>;
+  // The n x n matrices below: refuse an n they cannot be built for before anything is allocated
+  // (the row-count and n < 3 checks of normalize_rays come first, as for every n).
+  const size_t n = problem.object_points.size();
+  const size_t image_rows = problem.image_kind == ImageKind::bearings ? problem.bearings.size() : problem.image_points.size();
+  if (image_rows == n && n > static_cast<size_t>(kMaxSolvePoints)) {
+    std::ostringstream os;
+    os << "object_points has " << n << " points, more than the " << kMaxSolvePoints
+       << " that solve and classify take (they build n x n matrices): use ransac or solve_least_squares";
+    return O::failure(Status::invalid_count, os.str());
+  }
   O o = detail::normalize_rays(problem, options);
   if (!o.ok()) return o;
   Normalized& out = o.value;
@@ -149,6 +167,9 @@ Outcome<Normalized> normalize(const DistanceProblem& problem, const Options& opt
   }
   const int n = static_cast<int>(D.rows());
   if (n < 3) return O::failure(Status::invalid_count, "PnP needs at least 3 points; got " + std::to_string(n));
+  if (n > kMaxSolvePoints)
+    return O::failure(Status::invalid_count, "distances has " + std::to_string(n) + " rows, more than the " +
+                                                 std::to_string(kMaxSolvePoints) + " points solve and classify take");
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) {
       const char* field = nullptr;

@@ -62,11 +62,14 @@ Error invalid_option(const char* field, double value, const char* requirement) {
   return {Status::invalid_input, os.str()};
 }
 
-Error check_options(const RansacOptions& o) {
+Error check_options(const RansacOptions& o, ImageKind kind) {
   if (!(o.threshold > 0) || !std::isfinite(o.threshold))
     return invalid_option("threshold", o.threshold,
                           "a positive finite number (pixels with intrinsics, normalized image units without, radians "
                           "for bearings)");
+  // An angle of pi or more admits every point, in front of the camera or behind it.
+  if (kind == ImageKind::bearings && !(o.threshold < M_PI))
+    return invalid_option("threshold", o.threshold, "below pi: for bearings it is an angle in radians");
   if (!(o.confidence > 0 && o.confidence < 1)) return invalid_option("confidence", o.confidence, "in (0, 1)");
   if (o.max_iterations < 1) return invalid_option("max_iterations", o.max_iterations, "at least 1");
   return {};
@@ -168,7 +171,7 @@ class Consensus {
 
 Outcome<RansacResult> ransac(const Normalized& p, const RansacOptions& options, const Options& solve_options) {
   using O = Outcome<RansacResult>;
-  if (Error e = check_options(options); e.status != Status::ok) return O::failure(e.status, e.message);
+  if (Error e = check_options(options, p.image_kind); e.status != Status::ok) return O::failure(e.status, e.message);
   if (!p.has_points)
     return O::failure(Status::invalid_input,
                       "ransac needs object_points and an image side: a distance problem (distances and ray_angles) "
@@ -224,7 +227,16 @@ Outcome<RansacResult> ransac(const Normalized& p, const RansacOptions& options, 
   return O{std::move(r), {}};
 }
 
+RansacOptions ransac_options_for(ImageKind kind) {
+  RansacOptions o;
+  o.threshold = kind == ImageKind::pixels ? kRansacThresholdPx : kRansacThresholdNormalized;
+  return o;
+}
+
 Outcome<RansacResult> ransac(const Problem& problem, const RansacOptions& options, const Options& solve_options) {
+  // The options first, so that a bad option is named whatever the points are.
+  if (Error e = check_options(options, problem.image_kind); e.status != Status::ok)
+    return Outcome<RansacResult>::failure(e.status, e.message);
   const Outcome<Normalized> p = detail::normalize_rays(problem, solve_options);
   if (!p.ok()) return Outcome<RansacResult>::failure(p.error.status, p.error.message);
   return ransac(p.value, options, solve_options);

@@ -3,6 +3,6 @@
 export * from "./types.js";
 export { PnpError } from "./errors.js";
 export { C_FUNCTIONS, Pnpkit, loadPnpkit } from "./pnpkit.js";
-export { PROBLEM_FIELDS } from "./problem.js";
+export { LIMITS, PROBLEM_FIELDS } from "./problem.js";
 export type { DefaultOptions, DepthRatioQuartics, LoadOptions, Pose, RansacDefaults, Triangle } from "./pnpkit.js";
 export type { PnpkitModule, Pointer, Status } from "./module.js";

@@ -44,5 +44,6 @@ export interface PnpkitModule {
     triangle: Pointer, origin: Pointer, stepU: Pointer, stepV: Pointer, columns: number, rows: number,
     tolerance: number, counts: Pointer, capacity: number): Status;
   _pnp_ransac_options_default(options: Pointer): void;
+  _pnp_ransac_options_for_kind(kind: number, options: Pointer): Status;
   _pnp_ransac(problem: Pointer, options: Pointer, result: Pointer, inlierMask: Pointer): Status;
 }

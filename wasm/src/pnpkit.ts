@@ -4,7 +4,7 @@ import { PnpError } from "./errors.js";
 import { CONSTANTS as C, STRUCTS } from "./generated/layout.js";
 import { Heap, type Frame } from "./heap.js";
 import type { PnpkitModule, Pointer, Status } from "./module.js";
-import { DEFINITIONS, Reader, isObject, writeOptions, writeProblem, type ParsedProblem } from "./problem.js";
+import { DEFINITIONS, LIMITS, Reader, isObject, writeOptions, writeProblem, type ParsedProblem } from "./problem.js";
 import { ResultReader, allocateSets, readConfiguration, type CaseTexts } from "./result.js";
 import createPnpkitModule from "./pnpkit_wasm.cjs";
 import type {
@@ -37,7 +37,7 @@ export interface DefaultOptions {
   definitions: DefinitionName[];
 }
 
-/** pnp_ransac_options_default: the threshold is in pixels with intrinsics, normalized units without. */
+/** pnp_ransac_options_default (threshold 2, in pixels) or pnp_ransac_options_for_kind. */
 export interface RansacDefaults {
   threshold: number;
   confidence: number;
@@ -84,6 +84,7 @@ export const C_FUNCTIONS: Record<string, keyof Pnpkit> = {
   pnp_construct_mirror_pair: "constructMirrorPair",
   pnp_solution_count_atlas: "solutionCountAtlas",
   pnp_ransac_options_default: "defaultRansacOptions",
+  pnp_ransac_options_for_kind: "ransacOptionsForKind",
   pnp_ransac: "ransac",
 };
 
@@ -192,16 +193,34 @@ export class Pnpkit {
     });
   }
 
-  /** Robust estimation with the problem's `ransac` options (pnp_ransac_options_default's where absent). */
+  /** Robust estimation with the problem's `ransac` options; without them, the defaults for the
+   * problem's image kind (ransacOptionsForKind: 2 px with intrinsics, 0.0025 without). */
   ransac(problem: Problem): RansacResult {
     return this.withProblem(problem, (frame, parsed, p) => this.runRansac(frame, parsed, p));
   }
 
   defaultRansacOptions(): RansacDefaults {
+    return this.readRansacOptions((o) => this.module._pnp_ransac_options_default(o));
+  }
+
+  /** The defaults for an image kind: threshold 2 (pixels) for "pixels", 0.0025 for "normalized"
+   * (normalized image units) and "bearings" (radians), what ransac() uses without options. */
+  ransacOptionsForKind(kind: "pixels" | "normalized" | "bearings"): RansacDefaults {
+    const kinds: Record<string, number> = {
+      pixels: C.PNP_IMAGE_PIXELS, normalized: C.PNP_IMAGE_NORMALIZED, bearings: C.PNP_IMAGE_BEARINGS,
+    };
+    if (typeof kind !== "string" || !Object.hasOwn(kinds, kind)) {
+      this.reader.invalid(`kind ${JSON.stringify(kind)} is not one of "pixels", "normalized", "bearings"`);
+    }
+    return this.readRansacOptions((o) => this.check(this.module._pnp_ransac_options_for_kind(kinds[kind], o),
+                                                    "pnp_ransac_options_for_kind"));
+  }
+
+  private readRansacOptions(fill: (o: Pointer) => void): RansacDefaults {
     return this.heap.frame((frame) => {
       const O = STRUCTS.ransac_options, h = this.heap;
       const o = frame.alloc(O.size);
-      this.module._pnp_ransac_options_default(o);
+      fill(o);
       return {
         threshold: h.f64(o + O.threshold),
         confidence: h.f64(o + O.confidence),
@@ -217,7 +236,8 @@ export class Pnpkit {
   rays(problem: Problem): Vec3[] {
     return this.withProblem(problem, (frame, parsed, p) => {
       const rays = frame.alloc(24 * parsed.n);
-      this.check(this.module._pnp_rays(p, rays, 3 * parsed.n), "pnp_rays");
+      const status = this.module._pnp_rays(p, rays, 3 * parsed.n);
+      this.check(status, "pnp_rays", this.explain(p, status));
       return this.heap.rows<Vec3>(rays, parsed.n, 3);
     });
   }
@@ -237,6 +257,10 @@ export class Pnpkit {
   depthsFromPose(objectPoints: Vec3[], rays: Vec3[], R: Mat3, t: Vec3): number[] {
     const { points, n, flatRays } = this.pointsAndRays(objectPoints, rays);
     const r = this.reader.fixedRows(R, "R", 3, 3), tt = this.reader.vector(t, "t", 3);
+    this.reader.finite(points, "object_points", 3);
+    this.reader.finite(flatRays, "rays", 3);
+    this.reader.finite(r, "R", 3);
+    this.reader.finite(tt, "t");
     return this.heap.frame((frame) => {
       const depths = frame.alloc(8 * n);
       this.check(this.module._pnp_depths_from_pose(n, frame.doubles(points), frame.doubles(flatRays), frame.doubles(r),
@@ -249,6 +273,9 @@ export class Pnpkit {
   poseFromDepths(objectPoints: Vec3[], rays: Vec3[], depths: number[]): Pose {
     const { points, n, flatRays } = this.pointsAndRays(objectPoints, rays);
     const x = this.reader.vector(depths, "depths", n);
+    this.reader.finite(points, "object_points", 3);
+    this.reader.finite(flatRays, "rays", 3);
+    this.reader.finite(x, "depths");
     return this.heap.frame((frame) => {
       const [R, t] = [frame.alloc(72), frame.alloc(24)];
       this.check(this.module._pnp_pose_from_depths(n, frame.doubles(points), frame.doubles(flatRays), frame.doubles(x),
@@ -261,6 +288,9 @@ export class Pnpkit {
   mirrorPose(triangle: Triangle, R: Mat3, t: Vec3): Pose {
     const tri = this.reader.fixedRows(triangle, "triangle", 3, 3);
     const r = this.reader.fixedRows(R, "R", 3, 3), tt = this.reader.vector(t, "t", 3);
+    this.reader.finite(tri, "triangle", 3);
+    this.reader.finite(r, "R", 3);
+    this.reader.finite(tt, "t");
     return this.heap.frame((frame) => {
       const [RMirror, tMirror] = [frame.alloc(72), frame.alloc(24)];
       this.check(this.module._pnp_mirror_pose(frame.doubles(tri), frame.doubles(r), frame.doubles(tt), RMirror, tMirror),
@@ -276,9 +306,14 @@ export class Pnpkit {
   p3p(objectPoints: Triangle, bearings: Triangle): Pose[] {
     const M = this.reader.fixedRows(objectPoints, "object_points", 3, 3);
     const m = this.reader.fixedRows(bearings, "bearings", 3, 3);
+    this.reader.finite(M, "object_points", 3);
+    this.reader.finite(m, "bearings", 3);
     return this.heap.frame((frame) => {
       const [R, t, count] = [frame.alloc(8 * 36), frame.alloc(8 * 12), frame.alloc(8)];
-      this.check(this.module._pnp_p3p(frame.doubles(M), frame.doubles(m), R, t, count), "pnp_p3p");
+      const status = this.module._pnp_p3p(frame.doubles(M), frame.doubles(m), R, t, count);
+      // pnp_p3p has no message: pnp_solve's, on the same points, names what is wrong.
+      this.check(status, "pnp_p3p", status === C.PNP_OK ? "" :
+        this.explain(writeProblem(frame, this.reader.problem({ object_points: objectPoints, bearings })), status));
       return Array.from({ length: this.heap.u32(count) }, (_, k) => this.pose(R + 72 * k, t + 24 * k));
     });
   }
@@ -291,6 +326,9 @@ export class Pnpkit {
     if (bearings.length !== objectPoints.length)
       r.invalid(`bearings has ${bearings.length} numbers, expected ${objectPoints.length}`);
     const n = objectPoints.length / 9, th = r.integer(threads, "threads");
+    if (n > LIMITS.maxBatch) {
+      this.fail(C.PNP_ERR_INVALID_COUNT, `object_points holds ${n} problems, more than the ${LIMITS.maxBatch} one call takes`);
+    }
     return this.heap.frame((frame) => {
       const [R, t, counts] = [frame.alloc(8 * 36 * n), frame.alloc(8 * 12 * n), frame.alloc(n)];
       const status = this.module._pnp_p3p_batch(n, frame.doubles(objectPoints), frame.doubles(bearings), R, t, counts, th);
@@ -339,6 +377,7 @@ export class Pnpkit {
   constructMirrorPair(p3p: Problem, solution: number, lambdas: number[]): Problem {
     const index = this.reader.integer(solution, "solution");
     const ls = this.reader.numbers(lambdas, "lambdas");
+    this.reader.finite(ls, "lambdas");
     return this.withProblem(p3p, (frame, parsed, p) => {
       const width = parsed.kind === C.PNP_IMAGE_BEARINGS ? 3 : 2;
       const lambdaPtr = frame.doubles(ls), nOut = frame.alloc(4);
@@ -348,7 +387,7 @@ export class Pnpkit {
         () => {
           capacity = this.heap.u32(nOut);
           [objectPoints, imagePoints] = [frame.alloc(24 * capacity), frame.alloc(8 * width * capacity)];
-        });
+        }, (status) => this.explain(p, status));
       const n = this.heap.u32(nOut);
       const out: Problem = { object_points: this.heap.rows<Vec3>(objectPoints, n, 3) };
       if (width === 3) {
@@ -370,15 +409,17 @@ export class Pnpkit {
     const F = STRUCTS.family;
     const vectors = (["line_point", "line_direction", "circle_center"] as const).map(
       (k) => [F[k], this.reader.vector(family[k], `family.${k}`, 3)] as const);
-    const radius = this.reader.number(family.circle_radius, "family.circle_radius");
-    const a = this.reader.number(angle, "angle");
+    (["line_point", "line_direction", "circle_center"] as const).forEach((k, i) => this.reader.finite(vectors[i][1], `family.${k}`));
+    const radius = this.reader.finiteNumber(family.circle_radius, "family.circle_radius");
+    const a = this.reader.finiteNumber(angle, "angle");
     return this.withProblem(problem, (frame, _parsed, p) => {
       const f = frame.alloc(F.size);
       this.heap.setI32(f + F.present, 1);
       for (const [offset, v] of vectors) this.heap.setF64s(f + offset, v);
       this.heap.setF64(f + F.circle_radius, radius);
       const [R, t] = [frame.alloc(72), frame.alloc(24)];
-      this.check(this.module._pnp_family_pose(p, f, a, R, t), "pnp_family_pose");
+      const status = this.module._pnp_family_pose(p, f, a, R, t);
+      this.check(status, "pnp_family_pose", this.explain(p, status));
       return this.pose(R, t);
     });
   }
@@ -393,7 +434,7 @@ export class Pnpkit {
         () => {
           capacity = this.heap.u32(rows);
           [coefficients, equations] = [frame.alloc(40 * capacity), frame.alloc(8 * capacity)];
-        });
+        }, (status) => this.explain(p, status));
       const count = this.heap.u32(rows);
       return {
         coefficients: this.heap.rows(coefficients, count, 5),
@@ -406,6 +447,7 @@ export class Pnpkit {
   /** The common real roots y2 of quartics (rows of five ascending coefficients), ascending. */
   commonDepthRatios(coefficients: number[][]): number[] {
     const flat = this.reader.rows(coefficients, "coefficients", 5);
+    this.reader.finite(flat, "coefficients", 5);
     return this.heap.frame((frame) => {
       // PNP_MAX_DEPTH_RATIOS always suffices: no size query.
       const [roots, count] = [frame.alloc(8 * C.PNP_MAX_DEPTH_RATIOS), frame.alloc(4)];
@@ -425,6 +467,8 @@ export class Pnpkit {
     const [origin, stepU, stepV] = (["origin", "step_u", "step_v"] as const).map((k) => r.vector(grid[k], `grid.${k}`, 3));
     const columns = r.integer(grid.columns, "grid.columns"), rows = r.integer(grid.rows, "grid.rows");
     const tolerance = grid.tolerance === undefined ? this.defaultOptions().tolerance : r.number(grid.tolerance, "grid.tolerance");
+    r.finite(triangle, "grid.triangle", 3);
+    (["origin", "step_u", "step_v"] as const).forEach((k, i) => r.finite([origin, stepU, stepV][i], `grid.${k}`));
     return this.heap.frame((frame) => {
       const points = [triangle, origin, stepU, stepV].map((xs) => frame.doubles(xs));
       let [capacity, counts] = [0, frame.alloc(0)];
@@ -446,6 +490,20 @@ export class Pnpkit {
     return new PnpError(this.statusName(status), status, message);
   }
 
+  private fail(status: number, message: string): never {
+    throw this.error(status, message);
+  }
+
+  /** For a call with no message of its own that failed with `status` on the problem at p: the
+   * message pnp_solve gives for it when pnp_solve fails the same way, else "". */
+  private explain(p: Pointer, status: Status): string {
+    if (status === C.PNP_OK || status === C.PNP_ERR_BUFFER_TOO_SMALL) return "";
+    return this.heap.frame((frame) => {
+      const r = frame.alloc(STRUCTS.result.size);  // zero capacities: a size query where the problem is good
+      return this.module._pnp_solve(p, 0, r) === status ? this.heap.string(r + STRUCTS.result.message) : "";
+    });
+  }
+
   /** Throws unless PNP_OK, with the call's message, or its status in words where it gives none. */
   private check(status: Status, call: string, message = ""): void {
     if (status !== C.PNP_OK) throw this.error(status, message || `${call}: ${this.statusString(status)}`);
@@ -453,13 +511,14 @@ export class Pnpkit {
 
   /** A call whose buffers may be too small (empty for a size query): run it, and on
    * PNP_ERR_BUFFER_TOO_SMALL let grow() allocate what it asked for and run it again. */
-  private sizeQuery(call: string, run: () => Status, grow: () => void, message: () => string = () => ""): void {
+  private sizeQuery(call: string, run: () => Status, grow: () => void,
+                    message: (status: Status) => string = () => ""): void {
     let status = run();
     if (status === C.PNP_ERR_BUFFER_TOO_SMALL) {
       grow();
       status = run();
     }
-    this.check(status, call, message());
+    if (status !== C.PNP_OK) this.check(status, call, message(status));
   }
 
   /** Checks the problem's shape, writes pnp_problem_t and pnp_options_t, and runs body. */
@@ -484,6 +543,8 @@ export class Pnpkit {
     const flatRays = this.reader.rows(rays, "rays", 3);
     const n = flatRays.length / 3;
     const xs = this.reader.vector(values, name, n);
+    this.reader.finite(flatRays, "rays", 3);
+    this.reader.finite(xs, name);
     return this.heap.frame((frame) => {
       const out = frame.alloc(8 * n);
       this.check(convert(n, frame.doubles(flatRays), frame.doubles(xs), out), call);
@@ -496,7 +557,9 @@ export class Pnpkit {
     const O = STRUCTS.ransac_options, R = STRUCTS.ransac_result, h = this.heap;
     const options = parsed.ransac ?? {};
     const o = frame.alloc(O.size);
-    this.module._pnp_ransac_options_default(o);
+    // Without a ransac object, the image kind's defaults, as pnp_ransac with NULL options.
+    if (parsed.kind === C.PNP_IMAGE_NONE) this.module._pnp_ransac_options_default(o);  // pnp_ransac refuses the problem
+    else this.check(this.module._pnp_ransac_options_for_kind(parsed.kind, o), "pnp_ransac_options_for_kind");
     const threshold = options.threshold_px ?? options.threshold;
     if (threshold !== undefined) h.setF64(o + O.threshold, threshold);
     if (options.confidence !== undefined) h.setF64(o + O.confidence, options.confidence);

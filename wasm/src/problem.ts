@@ -48,6 +48,15 @@ export const PROBLEM_FIELDS: ReadonlySet<string> = new Set(["id", "object_points
 const INTRINSICS = new Set(["fx", "fy", "cx", "cy", "skew"]);
 const RANSAC = new Set(["threshold_px", "threshold", "confidence", "max_iterations", "seed"]);
 
+/** pnpkit.h's limits on n (PNP_MAX_POINTS, PNP_MAX_SOLVE_POINTS, PNP_MAX_DISTANCE_POINTS; a test
+ * holds them to the header), and the most problems one p3pBatch takes. */
+export const LIMITS = {
+  maxPoints: 1000000,
+  maxSolvePoints: 4096,
+  maxDistancePoints: 1000,
+  maxBatch: 1000000,
+} as const;
+
 const quoted = (s: string) => `"${s}"`;
 export const isObject = (v: unknown): v is Json => typeof v === "object" && v !== null && !Array.isArray(v);
 /** A field counts as given when it is an own property that is not undefined (JSON.stringify drops those). */
@@ -100,12 +109,39 @@ export class Reader {
   /** A list of numbers, e.g. depths. */
   numbers(v: unknown, name: string): number[] {
     if (!Array.isArray(v)) this.invalid(`${name} is not an array`);
+    this.count(v, name, LIMITS.maxPoints, "entries");
     return v.map((x, i) => this.number(x, `${name}[${i}]`));
   }
 
-  /** A list of rows of `width` numbers, e.g. object_points: [[x, y, z], ...], flattened. */
+  /** At most `limit` entries, checked before any is read: a huge array fails at once. */
+  private count(v: unknown[], name: string, limit: number, what: string): void {
+    if (v.length > limit) {
+      this.fail(C.PNP_ERR_INVALID_COUNT, `${name} has ${v.length} ${what}, more than the ${limit} one call takes`);
+    }
+  }
+
+  /** No NaN or infinity among flattened rows of `width` numbers (width 0: a plain list), named by index. */
+  finite(xs: ArrayLike<number>, name: string, width = 0): void {
+    for (let k = 0; k < xs.length; ++k) {
+      const x = xs[k];
+      if (Number.isFinite(x)) continue;
+      const where = width > 0 ? `${name}[${Math.floor(k / width)}][${k % width}]` : `${name}[${k}]`;
+      this.fail(C.PNP_ERR_NOT_FINITE, `${where} is ${Number.isNaN(x) ? "NaN" : "infinite"}`);
+    }
+  }
+
+  /** A finite number. */
+  finiteNumber(v: unknown, where: string): number {
+    const x = this.number(v, where);
+    if (!Number.isFinite(x)) this.fail(C.PNP_ERR_NOT_FINITE, `${where} is ${Number.isNaN(x) ? "NaN" : "infinite"}`);
+    return x;
+  }
+
+  /** A list of rows of `width` numbers, e.g. object_points: [[x, y, z], ...], flattened. At most
+   * LIMITS.maxPoints rows. */
   rows(v: unknown, name: string, width: number): number[] {
     if (!Array.isArray(v)) this.invalid(`${name} is not an array`);
+    this.count(v, name, LIMITS.maxPoints, "rows");
     const out: number[] = [];
     for (let i = 0; i < v.length; ++i) {
       const row: unknown = v[i];
@@ -144,6 +180,7 @@ export class Reader {
   /** A square n x n matrix given as a list of n rows of n numbers, flattened row-major. */
   square(v: unknown, name: string): number[] {
     if (!Array.isArray(v)) this.invalid(`${name} is not an array`);
+    this.count(v, name, LIMITS.maxDistancePoints, "rows");
     const n = v.length;
     const out: number[] = [];
     v.forEach((row: unknown, i) => {
@@ -218,7 +255,12 @@ export class Reader {
     }
     const out: RansacOptions = { [field]: this.number(v[field], `ransac.${field}`) };
     if (has(v, "confidence")) out.confidence = this.number(v.confidence, "ransac.confidence");
-    if (has(v, "max_iterations")) out.max_iterations = this.int(v.max_iterations, "ransac.max_iterations");
+    if (has(v, "max_iterations")) {
+      // A size_t in the C struct: what a negative int would wrap to is refused as ransac() refuses it.
+      const x = this.int(v.max_iterations, "ransac.max_iterations");
+      if (x < 0) this.invalid(`ransac max_iterations is ${x}; it must be at least 1`);
+      out.max_iterations = x;
+    }
     if (has(v, "seed")) out.seed = this.integer(v.seed, "ransac.seed");
     return out;
   }

@@ -244,3 +244,93 @@ test("export and import round-trip the interchange format; CSV imports too", asy
   await page.locator("#io summary").click();
   assert.deepEqual(errors, []);
 });
+
+// ---- Bad input in the middle of a table, across a mode switch, and through links (issue 6) ----
+
+/** The page's cell texts, row by row. */
+const cellTexts = () => page.evaluate(() =>
+  [...document.querySelectorAll("table.points tbody tr")].map((tr) => [...tr.querySelectorAll("input")].map((i) => i.value)));
+
+test("a bad value in the middle of a table is marked at its cell alone; everything typed stays", async () => {
+  await preset(page, "p5p");
+  const good = await counts();
+  const typed = await cellTexts();
+  const cases = [
+    [2, 3, "12o.5", /not a number/],
+    [2, 1, "NaN", /NaN/],
+    [3, 4, "", /empty/],
+  ];
+  for (const [r, c, value, message] of cases) {
+    await edit(page, `cell-${r}-${c}`, value);
+    typed[r][c] = value;
+    assert.match(await text(page, `cell-error-${r}-${c}`), message, `cell ${r}, ${c}`);
+    assert.equal(await cell(r, c).getAttribute("aria-invalid"), "true");
+  }
+  // Only the bad cells are marked, every cell keeps its text, and the last good result stays.
+  assert.equal(await page.locator("[data-testid^=cell-error-]").count(), cases.length);
+  assert.deepEqual(await cellTexts(), typed);
+  assert.deepEqual(await counts(), good);
+  assert.equal(await page.getByTestId("stale").isVisible(), true);
+  await shot(page, "laptop-bad-middle-cell");
+  assert.deepEqual(errors, []);
+});
+
+test("switching the image kind with bad cells keeps their text and their marks", async () => {
+  await preset(page, "equilateral-h2");
+  const good = await counts();
+  await edit(page, "cell-1-4", "x");  // v of row 2, the by slot for bearings
+  await edit(page, "cell-2-1", "1e400");  // Y of row 3: too large for a double
+  assert.match(await text(page, "cell-error-2-1"), /\S/);
+  for (const mode of ["bearings", "pixels", "normalized"]) {
+    const before = await page.evaluate(() => window.__pnpkit.updates);
+    await page.getByTestId("mode").selectOption(mode);
+    await page.waitForFunction((n) => window.__pnpkit.updates > n, before);
+    assert.equal(await cell(1, 4).inputValue(), "x", `${mode}: the typed text stays`);
+    assert.match(await text(page, "cell-error-1-4"), /not a number/, `${mode}: the mark stays`);
+    assert.equal(await cell(2, 1).inputValue(), "1e400");
+    assert.match(await text(page, "cell-error-2-1"), /\S/);
+    assert.deepEqual(await counts(), good, `${mode}: the last good result stays`);
+    assert.equal(await page.getByTestId("stale").isVisible(), true);
+  }
+  assert.deepEqual(errors, []);
+});
+
+/** A link to the page holding `problem` (the format of share.ts: deflate-raw JSON, base64url). */
+async function linkOf(problem) {
+  const { deflateRawSync } = await import("node:zlib");
+  const hash = deflateRawSync(Buffer.from(JSON.stringify(problem))).toString("base64url");
+  return `${page.url().split("#")[0]}#p=${hash}`;
+}
+
+test("a link or a reload after a bad edit opens the last good problem; a link to a refused problem marks it", async () => {
+  await preset(page, "theorem3-case1");
+  const goodUrl = await settledHash();
+  const good = await counts();
+  await edit(page, "cell-1-0", "oops");
+  await edit(page, "cell-0-1", "1e999");
+  // The link never holds a problem that does not parse: it still opens the last good one.
+  assert.equal(await page.evaluate(() => location.href), goodUrl);
+  const again = await reopen(await page.evaluate(() => location.href));
+  assert.deepEqual(again.counts, good);
+
+  // A link to a problem the solver refuses opens it as it is, with the error at the rows it names.
+  const M = [[1, 0, 0], [-0.5, 0.8660254037844386, 0], [-0.5, -0.8660254037844386, 0]];
+  const refused = await open(browser.context, await linkOf({ object_points: M, image_points: [[0.5, 0], [0.5, 0], [-0.25, 0.43]] }));
+  assert.match(await text(refused.page, "solver-error"), /coincident_rays.*points 0 and 1 coincide/);
+  assert.match(await text(refused.page, "row-error-1"), /coincident_rays/);
+  assert.equal(await refused.page.getByTestId("cell-1-3").inputValue(), "0.5");
+  await refused.page.reload();
+  await refused.page.evaluate(() => window.__pnpkit.ready);
+  assert.match(await text(refused.page, "solver-error"), /coincident_rays/, "and again after a reload");
+  // Duplicate control points in a link are caught by the page's own check, at the row.
+  const duplicate = await open(browser.context, await linkOf({ object_points: [M[0], M[0], M[2]], image_points: [[0.5, 0], [-0.25, -0.43], [-0.25, 0.43]] }));
+  assert.match(await text(duplicate.page, "row-error-1"), /same control point as row 1/);
+  assert.deepEqual(duplicate.errors, []);
+  await duplicate.page.close();
+  // A link whose problem is of the wrong shape says so, and falls back to the first preset.
+  const shapeless = await open(browser.context, await linkOf({ object_points: "x", image_points: [] }));
+  assert.match(await text(shapeless.page, "preset-note"), /could not be read|object_points/);
+  assert.deepEqual([...refused.errors, ...shapeless.errors], []);
+  await refused.page.close();
+  await shapeless.page.close();
+});

@@ -63,6 +63,15 @@ PNP_API const char* pnp_version(void);
 #define PNP_MAX_NOTES 8             /* most entries of pnp_configuration_t.notes */
 #define PNP_MAX_DEPTH_RATIOS 4      /* most roots pnp_common_depth_ratios gives (a quartic has 4) */
 
+/* ---- Limits on n: more is refused with PNP_ERR_INVALID_COUNT before anything of that size is
+ * allocated (the README's "Limits" lists every one). ---- */
+#define PNP_MAX_POINTS 1000000      /* most points (n) of any call, and most rows of the depth-ratio
+                                       calls; the O(n) calls (pnp_ransac, pnp_rays, the conversions)
+                                       take up to this */
+#define PNP_MAX_SOLVE_POINTS 4096   /* most points of pnp_solve, pnp_classify and pnp_family_pose,
+                                       which build n x n matrices (16 n^2 bytes) */
+#define PNP_MAX_DISTANCE_POINTS 1000 /* most n of a PNP_IMAGE_NONE problem (two n x n inputs) */
+
 /* ---- The problem ---- */
 typedef enum pnp_image_kind_t {
   PNP_IMAGE_NORMALIZED = 0,  /* image_points: 2n doubles, normalized coordinates (K = I) */
@@ -206,6 +215,22 @@ typedef struct pnp_result_t {
 /* Every solution under each requested definition, for n >= 3 (Sections 3 to 6; a distance
  * problem, PNP_IMAGE_NONE, for n = 3 only).
  * problem, result: required. options: NULL means pnp_options_default.
+ * Errors, each with result->message naming the input ("object_points[2][1] is NaN",
+ * "intrinsics.fx is 0; ...", "problem->image_points is NULL ..."):
+ *   PNP_ERR_NULL_POINTER     problem, an array it needs, or a buffer with capacity > 0 is NULL
+ *                            (result NULL: the status alone);
+ *   PNP_ERR_INVALID_COUNT    n < 3, n > PNP_MAX_SOLVE_POINTS (PNP_MAX_DISTANCE_POINTS for
+ *                            PNP_IMAGE_NONE), or a distance problem with n != 3;
+ *   PNP_ERR_NOT_FINITE       a NaN or an infinity in any array or in the intrinsics;
+ *   PNP_ERR_INVALID_INTRINSICS fx or fy not positive (or too small to invert); skew never makes K
+ *                            singular (det K = fx fy);
+ *   PNP_ERR_INVALID_TOLERANCE options->tolerance not in (0, 1);
+ *   PNP_ERR_COINCIDENT_POINTS two control points coincide (to the tolerance);
+ *   PNP_ERR_COINCIDENT_RAYS  n = 3 and two rays coincide or are antipodal (for n >= 4 two points may
+ *                            share a ray: Result 3);
+ *   PNP_ERR_INVALID_INPUT    an unknown image_kind, a zero bearing, options->definitions 0 or with
+ *                            unknown bits, a distance matrix that is not symmetric or out of range;
+ *   PNP_ERR_BUFFER_TOO_SMALL as below.
  * Set the four buffers' inputs before the call (zero them for a size query). Every buffer is
  * checked before any is written: when one is too small, the call returns
  * PNP_ERR_BUFFER_TOO_SMALL with every count, the configuration, mirror_pair and family set, and
@@ -214,15 +239,22 @@ PNP_API pnp_status_t pnp_solve(const pnp_problem_t* problem, const pnp_options_t
                                pnp_result_t* result);
 
 /* Classification only: fills result->configuration and result->message; the buffers, mirror_pair
- * and family are untouched. */
+ * and family are untouched. The errors of pnp_solve, but coincident points and rays are
+ * classified (PNP_POINTS_COINCIDENT, PNP_RAYS_COINCIDENT), not refused. */
 PNP_API pnp_status_t pnp_classify(const pnp_problem_t* problem, const pnp_options_t* options,
                                   pnp_result_t* result);
 
 /* ---- Conversions X <-> x <-> (R, t) (Result 1, Section 3) ----
  * rays: 3n doubles m_i, as in pnp_problem_t after normalization (use pnp_rays to get them). */
 
-/* The rays m_i of a problem: 3n doubles into rays (capacity doubles available). */
+/* The rays m_i of a problem: 3n doubles into rays (capacity doubles available). n from 3 to
+ * PNP_MAX_POINTS. No message: PNP_ERR_NULL_POINTER, PNP_ERR_INVALID_COUNT, PNP_ERR_INVALID_INPUT
+ * (PNP_IMAGE_NONE, which has no rays), PNP_ERR_BUFFER_TOO_SMALL (capacity < 3n), and the input
+ * errors of pnp_classify (pnp_classify on the same problem gives the message). */
 PNP_API pnp_status_t pnp_rays(const pnp_problem_t* problem, double* rays, size_t capacity);
+/* The conversions: n up to PNP_MAX_POINTS (n = 0 writes nothing); every array required
+ * (PNP_ERR_NULL_POINTER); PNP_ERR_NOT_FINITE for a NaN or an infinity in any input;
+ * PNP_ERR_INVALID_INPUT for a zero ray where the call divides by |m_i|; no message. */
 /* X_i = |x_i| |m_i|. */
 PNP_API pnp_status_t pnp_distances_from_depths(size_t n, const double* rays, const double* depths,
                                                double* distances);
@@ -235,7 +267,8 @@ PNP_API pnp_status_t pnp_depths_from_pose(size_t n, const double* object_points,
 /* (R, t), det R = +1, from the depths of the first three points (3.5). n >= 3. */
 PNP_API pnp_status_t pnp_pose_from_depths(size_t n, const double* object_points, const double* rays,
                                           const double* depths, double R[9], double t[3]);
-/* The reflection of a pose across the plane of three object points (Def 3 twin). */
+/* The reflection of a pose across the plane of three object points (Def 3 twin).
+ * PNP_ERR_DEGENERATE_CONFIGURATION for a collinear triangle (it spans no plane). */
 PNP_API pnp_status_t pnp_mirror_pose(const double triangle[9], const double R[9], const double t[3],
                                      double R_mirror[9], double t_mirror[3]);
 
@@ -261,7 +294,11 @@ PNP_API pnp_status_t pnp_p3p(const double object_points[9], const double bearing
  * pthreads runs every request on the caller's thread. A problem that fails pnp_p3p's checks gets
  * counts[i] = 0 and the others are still solved; the call returns the status of the first such
  * problem (lowest i), PNP_OK when there is none. PNP_ERR_NULL_POINTER (nothing written) when an
- * array is NULL and problems > 0. */
+ * array is NULL and problems > 0; PNP_ERR_INVALID_COUNT (nothing written) when problems exceeds
+ * PNP_P3P_MAX_BATCH, where the R array's size in bytes would not fit a size_t. The call cannot see the
+ * sizes of the arrays: each must hold what problems asks for (R 36, t 12 doubles, counts 1 byte
+ * per problem). */
+#define PNP_P3P_MAX_BATCH (((size_t)-1) / (36 * sizeof(double)))
 PNP_API pnp_status_t pnp_p3p_batch(size_t problems, const double* object_points, const double* bearings, double* R,
                                    double* t, unsigned char* counts, unsigned threads);
 
@@ -302,7 +339,9 @@ PNP_API pnp_status_t pnp_family_pose(const pnp_problem_t* problem, const pnp_fam
  * |y_i m_i - m1|^2 = (d1i^2 / d12^2) |u|^2, (i, j) for the cross term of (5.4).
  * rows (required): the number of rows. When it exceeds capacity_rows the call returns
  * PNP_ERR_BUFFER_TOO_SMALL and writes nothing else; capacity_rows 0 with NULL arrays is a size
- * query. A distance problem (PNP_IMAGE_NONE) gives the quartics in X2/X1. */
+ * query. A distance problem (PNP_IMAGE_NONE) gives the quartics in X2/X1.
+ * PNP_ERR_INVALID_COUNT for n < 4 or more than PNP_MAX_POINTS rows (n > 1415); the input errors of
+ * pnp_classify otherwise (no message: pnp_classify gives it). */
 PNP_API pnp_status_t pnp_depth_ratio_quartics(const pnp_problem_t* problem, double* coefficients, int* equations,
                                               size_t capacity_rows, size_t* rows);
 
@@ -311,7 +350,8 @@ PNP_API pnp_status_t pnp_depth_ratio_quartics(const pnp_problem_t* problem, doub
  * PNP_MAX_DEPTH_RATIOS (4) of them; none when the rows have no common root within rounding.
  * count (required): the number of roots. When it exceeds capacity the call returns
  * PNP_ERR_BUFFER_TOO_SMALL and writes no root; a capacity of PNP_MAX_DEPTH_RATIOS always suffices.
- * coefficients may be NULL when rows is 0 (no roots). */
+ * coefficients may be NULL when rows is 0 (no roots). PNP_ERR_INVALID_COUNT for rows > PNP_MAX_POINTS,
+ * PNP_ERR_NOT_FINITE for a NaN or an infinity among the coefficients. */
 PNP_API pnp_status_t pnp_common_depth_ratios(const double* coefficients, size_t rows, double* roots, size_t capacity,
                                              size_t* count);
 
@@ -338,8 +378,10 @@ PNP_API pnp_status_t pnp_construct_mirror_pair(const pnp_problem_t* p3p, int sol
  * size). The count changes across the danger cylinder through M1, M2, M3.
  * triangle: 9 doubles; origin, step_u, step_v: 3 doubles each; tolerance as pnp_options_t's.
  * columns and rows: 1 to PNP_MAX_ATLAS_SIDE each. counts: capacity bytes; when capacity is less
- * than columns * rows the call returns PNP_ERR_BUFFER_TOO_SMALL and writes nothing. Collinear
- * triangles give PNP_ERR_DEGENERATE_CONFIGURATION. */
+ * than columns * rows the call returns PNP_ERR_BUFFER_TOO_SMALL and writes nothing (capacity 0 with
+ * counts NULL is a size query). Collinear triangles give PNP_ERR_DEGENERATE_CONFIGURATION;
+ * PNP_ERR_NOT_FINITE for a NaN or infinity in any vector, PNP_ERR_INVALID_TOLERANCE, and
+ * PNP_ERR_INVALID_COUNT for a side outside 1..PNP_MAX_ATLAS_SIDE. No message. */
 #define PNP_ATLAS_UNDEFINED 255
 #define PNP_MAX_ATLAS_SIDE 4096
 PNP_API pnp_status_t pnp_solution_count_atlas(const double triangle[9], const double origin[3], const double step_u[3],
@@ -370,16 +412,30 @@ typedef struct pnp_ransac_result_t {
   char message[PNP_MESSAGE_CAPACITY];  /* on error: what and where; "" on success */
 } pnp_ransac_result_t;
 
-/* threshold 2 (pixels), confidence 0.999, max_iterations 10000, seed 0. */
+/* The default thresholds: 2 px with intrinsics; without them the same 2 px at a typical focal
+ * length of 800 px: 0.0025 normalized image units, or 0.0025 rad (the ray angle) for bearings. */
+#define PNP_RANSAC_THRESHOLD_PX 2.0
+#define PNP_RANSAC_THRESHOLD_NORMALIZED 0.0025
+
+/* threshold PNP_RANSAC_THRESHOLD_PX (2, pixels: only for PNP_IMAGE_PIXELS), confidence 0.999,
+ * max_iterations 10000, seed 0. For the other kinds use pnp_ransac_options_for_kind. */
 PNP_API void pnp_ransac_options_default(pnp_ransac_options_t* options);
+/* The defaults for an image kind: as pnp_ransac_options_default, with threshold
+ * PNP_RANSAC_THRESHOLD_PX for PNP_IMAGE_PIXELS and PNP_RANSAC_THRESHOLD_NORMALIZED for
+ * PNP_IMAGE_NORMALIZED and PNP_IMAGE_BEARINGS. PNP_ERR_NULL_POINTER; PNP_ERR_INVALID_INPUT for
+ * PNP_IMAGE_NONE or an unknown kind (options untouched). */
+PNP_API pnp_status_t pnp_ransac_options_for_kind(pnp_image_kind_t kind, pnp_ransac_options_t* options);
 
 /* The pose most points fit, for n >= 4 points with object points (not PNP_IMAGE_NONE).
- * problem, result: required. options: NULL means pnp_ransac_options_default.
+ * problem, result: required. options: NULL means pnp_ransac_options_for_kind(problem->image_kind):
+ * 2 px for pixels, 0.0025 for normalized points and bearings (a threshold of 2 would accept every
+ * point there). n from 4 to PNP_MAX_POINTS.
  * inlier_mask: optional (NULL), n bytes, set to 1 for inliers and 0 otherwise; written on success
  * only, and never past n bytes.
  * On error every number of result is 0 (rms_px NaN) and result->message says what is wrong:
- * PNP_ERR_INVALID_INPUT for a bad option (the message names the field) or PNP_IMAGE_NONE,
- * PNP_ERR_INVALID_COUNT for n < 4, PNP_ERR_DEGENERATE_CONFIGURATION when no sample gave a pose that
+ * PNP_ERR_INVALID_INPUT for a bad option (the message names the field: threshold not positive and
+ * finite, or not below pi for bearings; confidence outside (0, 1); max_iterations 0 or above
+ * INT_MAX) or PNP_IMAGE_NONE, PNP_ERR_INVALID_COUNT for n < 4 or n > PNP_MAX_POINTS, PNP_ERR_DEGENERATE_CONFIGURATION when no sample gave a pose that
  * its test point fits, and the errors of pnp_solve for bad input. */
 PNP_API pnp_status_t pnp_ransac(const pnp_problem_t* problem, const pnp_ransac_options_t* options,
                                 pnp_ransac_result_t* result, unsigned char* inlier_mask);

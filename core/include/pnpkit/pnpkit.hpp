@@ -56,6 +56,15 @@ const char* status_name(Status status);
 // One-line English description of the code.
 const char* status_description(Status status);
 
+// ---------------------------------------------------------------------------------------------
+// Limits on n (the C ABI's PNP_MAX_POINTS and PNP_MAX_SOLVE_POINTS; the README's "Limits").
+// The most points any call takes: the O(n) routes (ransac, solve_least_squares, the conversions).
+inline constexpr int kMaxPoints = 1000000;
+// The most points normalize(), solve() and classify() take: they build the n x n matrices of
+// distances and cosines (16 n^2 bytes) and classify every pair; beyond this use ransac() or
+// solve_least_squares(). More is refused with invalid_count, never an allocation that throws.
+inline constexpr int kMaxSolvePoints = 4096;
+
 struct Error {
   Status status = Status::ok;
   std::string message;
@@ -130,7 +139,18 @@ struct Pose {
   Vec3 t = Vec3::Zero();
 };
 
-// Validates the input and builds the rays and distances. Errors say which entry is wrong.
+// Validates the input and builds the rays and distances. Errors say which entry is wrong:
+//   invalid_count      n < 3, or n > kMaxSolvePoints ("object_points has 5000 points, ...");
+//   invalid_input      image rows != object rows, a zero bearing, a distance matrix not square,
+//                      not symmetric, with a non-zero diagonal or an entry out of range;
+//   not_finite         NaN or infinity, named ("object_points[2][1] is NaN", "intrinsics.cx ..."),
+//                      or coordinates so large that the rays or distances overflow;
+//   invalid_intrinsics fx or fy not positive, or so small that 1/fx overflows (a denormal); skew
+//                      never makes K singular (det K = fx fy), so any finite skew is accepted;
+//   invalid_tolerance  tolerance not in (0, 1), NaN included;
+//   invalid_input      no definition asked for.
+// Coincident points and (for n = 3) coincident or antipodal rays are solve()'s errors:
+// classify() describes them instead.
 Outcome<Normalized> normalize(const Problem& problem, const Options& options = {});
 Outcome<Normalized> normalize(const DistanceProblem& problem, const Options& options = {});
 
@@ -313,10 +333,18 @@ double ray_angle_residual(const std::vector<Vec3>& object_points, const std::vec
 // ---------------------------------------------------------------------------------------------
 // Robust estimation with outliers (n >= 4): RANSAC on P3P samples (Section 5.1), with local
 // optimization by the least-squares refinement. The method is described in core/src/ransac.hpp.
+// The default inlier threshold: 2 px with intrinsics; without them the same 2 px at a typical
+// focal length of 800 px, 2 / 800 = 0.0025 normalized image units, or 0.0025 rad for bearings.
+inline constexpr double kRansacThresholdPx = 2;
+inline constexpr double kRansacTypicalFocalPx = 800;
+inline constexpr double kRansacThresholdNormalized = kRansacThresholdPx / kRansacTypicalFocalPx;
+
 struct RansacOptions {
   // Inlier threshold on the reprojection error, in the problem's own units: pixels with intrinsics,
-  // normalized image units for normalized points, radians (the ray angle) for bearings.
-  double threshold = 2;
+  // normalized image units for normalized points, radians (the ray angle) for bearings. The
+  // default, 2, is in pixels: for the other kinds start from ransac_options_for(kind).
+  // Must be positive and finite, and for bearings below pi (an angle of pi admits every point).
+  double threshold = kRansacThresholdPx;
   double confidence = 0.999;   // in (0, 1): the wanted probability of drawing one all-inlier sample
   int max_iterations = 10000;  // >= 1: the most samples drawn
   std::uint64_t seed = 0;      // one seed gives one answer, on every platform
@@ -331,10 +359,15 @@ struct RansacResult {
   double residual = 0;           // largest angle (rad) between m_i and R M_i + t over the inliers
 };
 
+// The default options for an image kind: threshold kRansacThresholdPx for pixels,
+// kRansacThresholdNormalized for normalized points and (radians) for bearings; the rest as RansacOptions{}.
+RansacOptions ransac_options_for(ImageKind kind);
+
 // The pose most points fit within options.threshold, for n >= 4 points with object points.
 // solve_options.tolerance is that of the P3P solves; the Problem overload checks it as normalize does.
-// Errors: invalid_input for a bad option (the message names it) or a problem without object
-// points, invalid_count for n < 4, degenerate_configuration when no sample gave a pose that its
+// Errors: invalid_input for a bad option (the message names it: threshold not positive and
+// finite, or >= pi for bearings; confidence outside (0, 1); max_iterations < 1) or a problem
+// without object points, invalid_count for n < 4 or n > kMaxPoints, degenerate_configuration when no sample gave a pose that its
 // test point fits (every sample nearly collinear, or nothing within the threshold).
 Outcome<RansacResult> ransac(const Problem& problem, const RansacOptions& options, const Options& solve_options = {});
 // The same from a normalized problem (the n x n matrices are not used).
