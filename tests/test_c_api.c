@@ -1911,8 +1911,8 @@ static void check_validation_problems(const fixture* f) {
       const char* mentions;
     } cases[] = {{0, 1, 0, PNP_ERR_COINCIDENT_POINTS, "object_points[0] and object_points[1] coincide"},
                  {1, 2, 0, PNP_ERR_COINCIDENT_POINTS, "object_points[1] and object_points[2]"},
-                 {0, 2, 1, PNP_ERR_COINCIDENT_RAYS, "points 0 and 2 coincide"},
-                 {1, 2, 3.5, PNP_ERR_COINCIDENT_RAYS, "points 1 and 2 coincide"},
+                 {0, 2, 1, PNP_ERR_COINCIDENT_RAYS, "bearings[0] and bearings[2] coincide"},
+                 {1, 2, 3.5, PNP_ERR_COINCIDENT_RAYS, "bearings[1] and bearings[2] coincide"},
                  {0, 1, -2, PNP_ERR_COINCIDENT_RAYS, "antipodal"}};
     for (k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
       p = problem_of(f, PNP_IMAGE_BEARINGS);

@@ -139,8 +139,10 @@ TEST_CASE("atlas: bad grids are refused with their status", "[atlas][bad_input]"
   g.step_v.x() = NAN;
   CHECK(status_of(g) == Status::not_finite);
   g = good;
-  g.tolerance = 0;
-  CHECK(status_of(g) == Status::invalid_tolerance);
+  for (const double tolerance : {0.0, -1e-9, 1.0, 5.0, double(NAN), double(INFINITY)}) {
+    g.tolerance = tolerance;
+    CHECK(status_of(g) == Status::invalid_tolerance);
+  }
   g = good;
   g.columns = 0;
   CHECK(status_of(g) == Status::invalid_count);

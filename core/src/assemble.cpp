@@ -78,8 +78,13 @@ Error coincidence_error(const Normalized& p, double tolerance) {
     if (const auto pair = coincident_rays(p, tolerance)) {
       const std::string a = std::to_string(pair->first), b = std::to_string(pair->second);
       const bool opposite = p.cosines(pair->first, pair->second) < 0;
+      const std::string what = opposite ? " are antipodal" : " coincide";
+      if (!p.has_points)
+        return {Status::coincident_rays, "ray_angles[" + a + "][" + b + "] is " + (opposite ? "pi" : "0") +
+                                             ": the rays of points " + a + " and " + b + what};
+      const std::string field = p.image_kind == ImageKind::bearings ? "bearings" : "image_points";
       return {Status::coincident_rays,
-              "the image rays of points " + a + " and " + b + (opposite ? " are antipodal" : " coincide")};
+              "the rays of " + field + "[" + a + "] and " + field + "[" + b + "]" + what};
     }
   return {};
 }

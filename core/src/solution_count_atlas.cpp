@@ -40,8 +40,9 @@ Outcome<std::vector<std::uint8_t>> solution_count_atlas(const AtlasGrid& grid) {
   if (!finite(grid.origin)) return Counts::failure(Status::not_finite, "origin is not finite");
   if (!finite(grid.step_u)) return Counts::failure(Status::not_finite, "step_u is not finite");
   if (!finite(grid.step_v)) return Counts::failure(Status::not_finite, "step_v is not finite");
-  if (!(grid.tolerance > 0) || !std::isfinite(grid.tolerance))
-    return Counts::failure(Status::invalid_tolerance, "tolerance must be a positive finite number");
+  if (!(grid.tolerance > 0) || !(grid.tolerance < 1))
+    return Counts::failure(Status::invalid_tolerance, "tolerance is " + std::to_string(grid.tolerance) +
+                                                          "; it must be a number in (0, 1), as solve's");
   if (grid.columns <= 0 || grid.rows <= 0 || grid.columns > kMaxAtlasSide || grid.rows > kMaxAtlasSide)
     return Counts::failure(Status::invalid_count, "columns and rows must be in 1.." + std::to_string(kMaxAtlasSide));
   if (geometry::collinearity(M[0], M[1], M[2]) <= 1e-12)

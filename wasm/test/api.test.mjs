@@ -221,6 +221,6 @@ test("p3p and p3pBatch: the fast P3P gives solve()'s rotation poses", () => {
     assert.deepEqual([...batch.t.slice(3 * k, 3 * k + 3)], p.t);
   });
   throwsPnp(() => pnpkit.p3p(TRIANGLE, [[0, 0, 1], [0, 0, 2], [0.1, 0, 1]]), "coincident_rays", 7,
-            "the image rays of points 0 and 1 coincide");  // pnp_solve's message on the same points
+            "the rays of bearings[0] and bearings[1] coincide");  // pnp_solve's message on the same points
   throwsPnp(() => pnpkit.p3pBatch([1, 2, 3], [1, 2, 3]), "invalid_input", 9, "object_points has 3 numbers, not a multiple of 9");
 });

@@ -55,7 +55,7 @@ test("a solver error shows its code and message, at the rows it names", async ()
   await edit(page, "cell-1-3", "720");
   const good = await counts();
   await edit(page, "cell-1-4", "240");
-  assert.match(await text(page, "solver-error"), /coincident_rays.*points 0 and 1/);
+  assert.match(await text(page, "solver-error"), /coincident_rays.*image_points\[0\] and image_points\[1\]/);
   assert.match(await text(page, "row-error-0"), /coincident_rays/);
   assert.match(await text(page, "row-error-1"), /coincident_rays/);
   assert.equal(await cell(1, 3).inputValue(), "720");
@@ -316,7 +316,7 @@ test("a link or a reload after a bad edit opens the last good problem; a link to
   // A link to a problem the solver refuses opens it as it is, with the error at the rows it names.
   const M = [[1, 0, 0], [-0.5, 0.8660254037844386, 0], [-0.5, -0.8660254037844386, 0]];
   const refused = await open(browser.context, await linkOf({ object_points: M, image_points: [[0.5, 0], [0.5, 0], [-0.25, 0.43]] }));
-  assert.match(await text(refused.page, "solver-error"), /coincident_rays.*points 0 and 1 coincide/);
+  assert.match(await text(refused.page, "solver-error"), /coincident_rays.*image_points\[0\] and image_points\[1\] coincide/);
   assert.match(await text(refused.page, "row-error-1"), /coincident_rays/);
   assert.equal(await refused.page.getByTestId("cell-1-3").inputValue(), "0.5");
   await refused.page.reload();
