@@ -20,13 +20,16 @@
 // has to bring into Newton's basin.
 //
 // Where the fast route cannot vouch for its answer it hands the whole problem to the exact
-// solver (solve_distances): cases (iii) and (iv), a distrusted closed form, a polish that does not
-// converge in 3 steps, or two solutions that coincide to 1e-7 (near the danger cylinder). Case (ii)
+// solver (solve_distances): cases (iii) and (iv), a distrusted closed form (close roots, or a root
+// count the discriminant contradicts), a polish that does not converge in 3 steps, two solutions
+// that coincide to 1e-7 (near the danger cylinder), or a pose that does not fit its rays to the
+// tolerance. The exact route's poses are held to the same fit: a pose that fails it is dropped. Case (ii)
 // (two solutions sharing y2, every Theorem 3 configuration) stays on the fast route: the double
 // root is known in closed form, y2 = c13 / c23, and is divided out as solve_distances does.
 //
 // Assumptions, checked by p3p_poses() before any work: finite input, nonzero bearings, distinct and
-// non-collinear points, distinct and non-antipodal rays.
+// non-collinear points, distinct and non-antipodal rays. Triangles far from unit size (beyond
+// 1e+-60) are moved to M1 and scaled by a power of 2 first, so that no squared check overflows.
 #ifndef PNPKIT_P3P_POSES_HPP
 #define PNPKIT_P3P_POSES_HPP
 

@@ -275,7 +275,9 @@ PNP_API pnp_status_t pnp_mirror_pose(const double triangle[9], const double R[9]
 /* ---- Fast P3P: the Def 2 poses alone (Section 5.1) ----
  * No classification and no heap allocation: for the inner loop of RANSAC and the like. The poses
  * agree with pnp_solve's rotation solutions: the same count, and the same order (by X1, then X2,
- * then X3) except between solutions whose distances tie to rounding.
+ * then X3) except between solutions whose distances tie to rounding. Every pose fits each ray
+ * within 1e-9 rad, as pnp_solve's do; where pnp_solve flags the problem ill_conditioned the two
+ * sets can differ by poses that fit only to rounding.
  * object_points: 9 doubles, M1 M2 M3. bearings: 9 doubles, the rays m_i, any nonzero length,
  * pointing at the points (normalized image points (u, v, 1) serve).
  * R: 36 doubles, pose k's row-major R at 9k; t: 12 doubles, pose k's at 3k; count: 0 to

@@ -279,7 +279,11 @@ Outcome<LeastSquaresSolution> solve_least_squares(const Problem& problem, const 
 // output (Section 5.1; core/src/p3p_poses.hpp says how). bearings are the rays m_i, any nonzero
 // length, pointing at the points. Poses are ordered by their distances (X1, then X2, then X3), as
 // solve() orders them (up to distances that tie to rounding), and agree with solve()'s rotation
-// solutions.
+// solutions. Every pose fits each ray within Options{}.tolerance (the ray angle of R M_i + t, as
+// solve() checks its poses); one that does not is never reported, so where solve() flags the
+// problem ill-conditioned (points within about 1e-8 of a line, say) the two sets can differ by
+// poses that fit only to rounding. Triangles of any size in double's range are solved (about M1,
+// scaled by a power of 2) without overflow.
 struct P3PPoses {
   int count = 0;              // 0 to 4 (Theorem 1's bound)
   std::array<Mat3, 4> R;      // X_cam = R M + t
