@@ -14,6 +14,8 @@ project(pnpkit
 option(PNPKIT_BUILD_TESTS "Build the test suite" ON)
 option(PNPKIT_BUILD_CLI "Build the pnpkit command-line tool" ON)
 option(PNPKIT_BUILD_BENCH "Build the benchmarks in bench/" OFF)
+option(PNPKIT_SANITIZE "Build everything with ASan and UBSan (scripts/sanitize.sh)" OFF)
+option(PNPKIT_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; scripts/fuzz.sh)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -29,11 +31,19 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # -ffp-contract=off keeps native and wasm numbers identical (no fused multiply-add).
 set(PNPKIT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
+if(PNPKIT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(PNPKIT_BUILD_FUZZ)
+  include(fuzz/instrument.cmake)  # before core/: the library is built with the fuzzers' instrumentation
+endif()
+
 add_subdirectory(core)
 if(EMSCRIPTEN)
   add_subdirectory(wasm)  # scripts/build-wasm.sh
 endif()
-if(PNPKIT_BUILD_CLI OR PNPKIT_BUILD_TESTS)
+if(PNPKIT_BUILD_CLI OR PNPKIT_BUILD_TESTS OR PNPKIT_BUILD_FUZZ)
   add_subdirectory(cli)
 endif()
 if(PNPKIT_BUILD_TESTS)
@@ -42,4 +52,7 @@ if(PNPKIT_BUILD_TESTS)
 endif()
 if(PNPKIT_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(PNPKIT_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -6,7 +6,8 @@
 # Arguments are more Debian packages to install the same way (scripts/bench.sh adds libopencv-dev).
 set -euo pipefail
 
-packages=(cmake ninja-build g++ libeigen3-dev catch2 nlohmann-json3-dev emscripten chromium "$@")
+packages=(cmake ninja-build g++ libeigen3-dev catch2 nlohmann-json3-dev emscripten chromium
+  clang-14 libclang-rt-14-dev valgrind "$@")
 # Node.js and npm come with these machines; a bare Debian gets its own.
 if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then packages+=(nodejs npm); fi
 

@@ -2,7 +2,8 @@
 # The README's test command: install the dependencies, then
 #   1. the native build (build/: Release, Ninja, tests on) and its ctest suite;
 #   2. the wasm build and its TypeScript API, tested under Node against the native CLI;
-#   3. the web calculator, built and tested in headless Chromium.
+#   3. the web calculator, built and tested in headless Chromium;
+#   4. scripts/sanitize.sh: the suite under ASan + UBSan, valgrind on the C ABI, the fuzz targets.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -20,3 +21,5 @@ PNPKIT_CLI="$PWD/build/cli/pnpkit" npm test -w wasm
 echo "== web calculator: build and browser tests (headless Chromium)"
 npm run typecheck -w web
 npm test -w web
+
+bash scripts/sanitize.sh
