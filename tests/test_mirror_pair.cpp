@@ -156,6 +156,16 @@ bool check_construction(const Problem& p3p, int solution, const std::vector<doub
     CHECK(all.orthogonal.count() == 2);
     CHECK(all.mirror_pair->only_solutions);
   }
+  // Its indices point only into sets the result holds (fuzzing found rotation 0 without Def 2).
+  for (const auto& [rotation, orthogonal] : {std::pair{false, true}, std::pair{true, false}}) {
+    Options o;
+    o.rotation = rotation;
+    o.orthogonal = orthogonal;
+    const Result some = require_ok(solve(out, o));
+    REQUIRE(some.mirror_pair.has_value());
+    CHECK((some.mirror_pair->rotation >= 0) == rotation);
+    CHECK((some.mirror_pair->orthogonal[0] >= 0 && some.mirror_pair->orthogonal[1] >= 0) == orthogonal);
+  }
   return true;
 }
 

@@ -350,6 +350,9 @@ std::vector<double> common_depth_ratios(const DepthRatioQuartics& quartics) {
 
   std::vector<double> roots;
   for (int k = ns.nullity; k >= 1; --k) {
+    // A null space wider than the D shifted rows (degenerate rows, a vanishing leading coefficient)
+    // has no k-dimensional Vandermonde structure to read: U below has only D columns.
+    if (k > D) continue;
     const Eigen::MatrixXd Nb = ns.basis.rightCols(k);  // the k directions of smallest singular value
     const Eigen::MatrixXd N0 = Nb.topRows(D), N1 = Nb.bottomRows(D);
     Eigen::MatrixXd stacked(D, 2 * k);

@@ -21,8 +21,17 @@ inline double angle_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) 
 // to rounding level (then the frame would be rounding noise).
 inline bool triangle_frame(const Eigen::Vector3d& p1, const Eigen::Vector3d& p2, const Eigen::Vector3d& p3,
                            Eigen::Matrix3d& frame) {
-  const Eigen::Vector3d a = p2 - p1;
-  const Eigen::Vector3d b = p3 - p1;
+  Eigen::Vector3d a = p2 - p1;
+  Eigen::Vector3d b = p3 - p1;
+  // The frame depends on directions only: a tiny or huge triangle is brought to unit size first,
+  // so that the squared norms neither underflow (depths of 1e-164 gave a frame 2e-3 from
+  // orthonormal) nor overflow.
+  const double size = std::max(a.cwiseAbs().maxCoeff(), b.cwiseAbs().maxCoeff());
+  if (!(size > 1e-100 && size < 1e100)) {
+    if (!(size > 0) || !std::isfinite(size)) return false;
+    a /= size;
+    b /= size;
+  }
   const double la = a.norm();
   if (!(la > 0)) return false;
   const Eigen::Vector3d e1 = a / la;

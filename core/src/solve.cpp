@@ -48,7 +48,7 @@ Outcome<Result> solve_p3p(const Normalized& p, const Options& options, Result re
   if (p.has_points && result.configuration.points == PointConfiguration::collinear)
     if (const Outcome<Family> family = linear::collinear_family(p); family.ok()) result.family = family.value;
 
-  int dropped = 0;
+  int dropped = 0, twins_dropped = 0;
   const std::array<Vec3, 3> triangle = p.has_points ? std::array<Vec3, 3>{p.object_points[0], p.object_points[1], p.object_points[2]}
                                                     : std::array<Vec3, 3>{};
   for (const Eigen::Vector3d& X : found) {
@@ -59,15 +59,18 @@ Outcome<Result> solve_p3p(const Normalized& p, const Options& options, Result re
       const PoseSolution rotation = detail::make_pose(p, pose.value, +1, options.tolerance);
       // Theorem 1: every Def 2 solution has a Def 3 twin, its reflection across M1M2M3.
       PoseSolution twin = detail::make_pose(p, mirror_pose(triangle, pose.value), -1, options.tolerance);
-      // The same solution under every definition: keep it only where its pose and its twin fit the
-      // rays too (rounding in the reflection can take a pose that just fits past the tolerance, and
-      // the Def 3 set must not hold half a pair). Whether Def 3 is asked for does not change this.
-      if (!(rotation.residual <= options.tolerance) || !(twin.residual <= options.tolerance)) {
+      // A solution whose pose does not fit the rays is dropped under every definition. Its twin
+      // can miss where the rotation fits (the reflection across a thin triangle rounds a pose that
+      // just fits past the tolerance): then the Def 3 set leaves out the pair, never half of it,
+      // and the rotation stays, as p3p_poses() reports it. Neither depends on what is asked for.
+      if (!(rotation.residual <= options.tolerance)) {
         ++dropped;
         continue;
       }
       if (options.rotation) result.rotation.solutions.push_back(rotation);
-      if (options.orthogonal) {
+      if (!(twin.residual <= options.tolerance)) {
+        ++twins_dropped;
+      } else if (options.orthogonal) {
         const int index = result.orthogonal.count();
         PoseSolution original = rotation;
         original.mirror_of = index + 1;
@@ -83,6 +86,12 @@ Outcome<Result> solve_p3p(const Normalized& p, const Options& options, Result re
         std::to_string(dropped) +
         " candidate solution(s) satisfied (2.1) within tolerance but their poses did not fit the rays within "
         "tolerance: the problem is ill-conditioned there, and they are left out.");
+  if (twins_dropped > 0)
+    result.configuration.notes.push_back(
+        std::to_string(twins_dropped) +
+        " rotation solution(s) fit the rays but their reflections across M1M2M3 did not, within tolerance: the "
+        "Def 3 set leaves out those pairs (Theorem 1 pairs every rotation with a reflection; here rounding in the "
+        "reflection exceeds the tolerance).");
   return O{result, {}};
 }
 

@@ -165,10 +165,11 @@ void fill_sets(const Normalized& p, const Options& options, const std::vector<Ca
   for (size_t a = 0; a < orthogonal.size(); ++a) {
     if (orthogonal[a].det < 0 || orthogonal[a].mirror_of < 0) continue;
     MirrorPair pair;
-    pair.orthogonal = {static_cast<int>(a), orthogonal[a].mirror_of};
     int rank = 0;  // its index among the rotations
     for (size_t b = 0; b < a; ++b) rank += orthogonal[b].det > 0;
-    pair.rotation = rank;
+    // Indices into the sets the result holds: -1 for a set that was not asked for.
+    if (options.orthogonal) pair.orthogonal = {static_cast<int>(a), orthogonal[a].mirror_of};
+    pair.rotation = options.rotation ? rank : -1;
     const Vec3 O = orthogonal[a].center, O2 = orthogonal[orthogonal[a].mirror_of].center;
     const Vec3 axis = (O2 - O).normalized();
     for (int j = 3; j < p.n; ++j) {
