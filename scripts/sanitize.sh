@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The sanitizer and fuzzing checks (GitHub issue 6), run by scripts/test.sh after the rest:
 #   1. the whole native test suite built with GCC, -fsanitize=address,undefined
-#      -fno-sanitize-recover=undefined -O1 -g (PNPKIT_SANITIZE=ON, build-asan/), under ctest;
+#      -fno-sanitize-recover=undefined -O1 -g1 (PNPKIT_SANITIZE=ON, build-asan/), under ctest; -g1
+#      (line tables only): with full -g GCC spent up to 10x longer compiling the Eigen-heavy files;
 #   2. the C-ABI test (tests/test_c_api.c) from the normal build (build/) under valgrind memcheck,
 #      leaks included;
 #   3. every libFuzzer target (fuzz/, clang-14, build-fuzz/) for PNPKIT_FUZZ_SECONDS seconds each
@@ -23,7 +24,7 @@ export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:strict_string_checks=1:detect
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 if cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
      -DCMAKE_C_COMPILER=gcc -DCMAKE_CXX_COMPILER=g++ \
-     -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
+     -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
      -DPNPKIT_SANITIZE=ON -DPNPKIT_BUILD_TESTS=ON -DPNPKIT_BUILD_CLI=ON >/dev/null &&
    nice cmake --build build-asan -j "$jobs" &&
    ctest --test-dir build-asan --output-on-failure -j "$jobs"; then

@@ -22,6 +22,10 @@ constexpr double kCoincident = 1e-7;
 // (m3.u)^2 / |u|^2 above this: the angle between ray 3 and u is at least 6 degrees from 90, well
 // away from (C1)'s 0/0 at case (ii); what digits the quotient loses, the polish on (2.1) restores.
 constexpr double kFarFromCaseII = 1e-2;
+// |N| / |u|^2 at the shared y2 below this (and above the tolerance) is near case (ii).
+constexpr double kNearCaseII = 1e-5;
+// c13 and c23 both below this are near cases (iii) and (iv) (E near N^2).
+constexpr double kNearCaseIII = 1e-5;
 // How far from a rotation the fast pose may be (relative): beyond it, Gram-Schmidt frames.
 constexpr double kOrthonormal = 1e-14, kOrthonormal2 = kOrthonormal * kOrthonormal;
 
@@ -109,15 +113,19 @@ bool lexicographic_less(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 
 bool fast_distances(const TripleData& q, FastDistances& out) {
   out.count = 0;
-  // Cases (iii) and (iv): E = N^2, every root double.
-  if (std::abs(q.c13) <= kTolerance && std::abs(q.c23) <= kTolerance) return false;
+  // Cases (iii) and (iv): E = N^2, every root double; near them, every root nearly double.
+  if (std::abs(q.c13) <= kNearCaseIII && std::abs(q.c23) <= kNearCaseIII) return false;
   const Elimination e(q);
   FastCollector collector(q, e, out);
   const poly::Quartic E = e.E();
   if (std::abs(q.c23) > kTolerance) {
     // Case (ii) as solve_distances decides it: N and m3.u vanish together at y2 = c13 / c23.
     const double z_shared = -(q.q13 - q.q23) / (2 * q.c23);
-    if (z_shared > -1 && std::abs(e.N(z_shared)) <= kTolerance * e.u2(z_shared)) {
+    const double N_shared = std::abs(e.N(z_shared)), u2_shared = e.u2(z_shared);
+    // Near case (ii) E's double root splits into a close pair, real or complex to rounding, which
+    // the closed form cannot call: solve_distances takes both.
+    if (z_shared > -1 && N_shared > kTolerance * u2_shared && N_shared <= kNearCaseII * u2_shared) return false;
+    if (z_shared > -1 && N_shared <= kTolerance * u2_shared) {
       if (!collector.add_shared_ratio(z_shared)) return false;
       const std::array<double, 3> rest = poly::deflate_double_root(E, z_shared);
       std::array<double, 2> z{};

@@ -20,7 +20,8 @@
 // has to bring into Newton's basin.
 //
 // Where the fast route cannot vouch for its answer it hands the whole problem to the exact
-// solver (solve_distances): cases (iii) and (iv), a distrusted closed form (close roots, or a root
+// solver (solve_distances): cases (iii) and (iv) and their neighbourhoods, the neighbourhood of
+// case (ii) (where the double root y2 = c13 / c23 splits into a close pair), a distrusted closed form (close roots, or a root
 // count the discriminant contradicts), a polish that does not converge in 3 steps, two solutions
 // that coincide to 1e-7 (near the danger cylinder), or a pose that does not fit its rays to the
 // tolerance. The exact route's poses are held to the same fit: a pose that fails it is dropped. Case (ii)
