@@ -114,6 +114,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
   }
   const bool rays_ok = moderate(nonnull(rays), rays.size(), 1e100);
+  // What the conversions must return: not_finite for a NaN or an infinity among their inputs,
+  // invalid_input for a zero ray where they divide by |m_i|, else OK.
+  bool zero_ray = false;
+  for (std::size_t i = 0; i < n; ++i) zero_ray = zero_ray || (rays[3 * i] == 0 && rays[3 * i + 1] == 0 && rays[3 * i + 2] == 0);
+  const auto finite = [](const std::vector<double>& v) { return fuzz::all_finite(v.data(), v.size()); };
+  const auto expected = [&](bool inputs_finite, bool divides) {
+    return !(inputs_finite && finite(rays)) ? PNP_ERR_NOT_FINITE : divides && zero_ray ? PNP_ERR_INVALID_INPUT : PNP_OK;
+  };
 
   // X_i = |x_i| |m_i| and back.
   {
@@ -121,8 +129,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const pnp_status_t st = pnp_distances_from_depths(n, nonnull(rays), nonnull(depths), out.data());
     FUZZ_CHECK(fuzz::status_in_range(st) && out.guard_intact(), "pnp_distances_from_depths: status %d or wrote past n",
                static_cast<int>(st));
-    FUZZ_CHECK(st == PNP_OK, "pnp_distances_from_depths returned %s", pnp_status_name(st));
-    for (std::size_t i = 0; i < n; ++i) {
+    FUZZ_CHECK(st == expected(finite(depths), false), "pnp_distances_from_depths returned %s", pnp_status_name(st));
+    for (std::size_t i = 0; st == PNP_OK && i < n; ++i) {
       const double m = fuzz::norm(fuzz::at(&rays[3 * i]));
       const double want = std::abs(depths[i]) * m;
       if (std::isfinite(want) && rays_ok)
@@ -133,8 +141,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   {
     fuzz::Guarded<double> out(n);
     const pnp_status_t st = pnp_depths_from_distances(n, nonnull(rays), nonnull(distances), out.data());
-    FUZZ_CHECK(st == PNP_OK && out.guard_intact(), "pnp_depths_from_distances: %s or wrote past n", pnp_status_name(st));
-    for (std::size_t i = 0; i < n; ++i) {
+    FUZZ_CHECK(st == expected(finite(distances), true) && out.guard_intact(), "pnp_depths_from_distances: %s or wrote past n",
+               pnp_status_name(st));
+    for (std::size_t i = 0; st == PNP_OK && i < n; ++i) {
       const double m = fuzz::norm(fuzz::at(&rays[3 * i]));
       const double want = distances[i] / m;
       if (std::isfinite(want) && m > 1e-150 && rays_ok)
@@ -146,8 +155,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   {
     fuzz::Guarded<double> out(n);
     const pnp_status_t st = pnp_depths_from_pose(n, nonnull(object), nonnull(rays), R.data(), t.data(), out.data());
-    FUZZ_CHECK(st == PNP_OK && out.guard_intact(), "pnp_depths_from_pose: %s or wrote past n", pnp_status_name(st));
-    if (moderate(nonnull(object), object.size(), 1e50) && moderate(R.data(), 9, 1e50) && moderate(t.data(), 3, 1e50) &&
+    const bool inputs_finite = finite(object) && fuzz::all_finite(R.data(), 9) && fuzz::all_finite(t.data(), 3);
+    FUZZ_CHECK(st == expected(inputs_finite, true) && out.guard_intact(), "pnp_depths_from_pose: %s or wrote past n",
+               pnp_status_name(st));
+    if (st == PNP_OK && moderate(nonnull(object), object.size(), 1e50) && moderate(R.data(), 9, 1e50) && moderate(t.data(), 3, 1e50) &&
         moderate(nonnull(rays), rays.size(), 1e50))
       for (std::size_t i = 0; i < n; ++i) {
         const fuzz::Vec m = fuzz::at(&rays[3 * i]);

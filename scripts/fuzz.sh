@@ -64,7 +64,7 @@ saved=$(find "$artifacts" -type f -newer "$run/started" | wc -l)
 shopt -s nullglob
 logs=("$run/log" "$run"/fuzz-*.log)
 # The executions: one final-stats line per process (several with -jobs).
-execs=$(awk -F: '/stat::number_of_executed_units/ {s += $2} END {print s + 0}' "${logs[@]}")
+execs=$(awk -F: '/stat::number_of_executed_units/ {s += $NF} END {print s + 0}' "${logs[@]}")
 if [ "$execs" -eq 0 ]; then  # fork mode: the parent's status lines "#N: cov: ..." count every child's
   execs=$(sed -n 's/^#\([0-9]*\): cov:.*/\1/p' "$run/log" | tail -1)
   execs=${execs:-0}

@@ -23,14 +23,14 @@ inline bool triangle_frame(const Eigen::Vector3d& p1, const Eigen::Vector3d& p2,
                            Eigen::Matrix3d& frame) {
   Eigen::Vector3d a = p2 - p1;
   Eigen::Vector3d b = p3 - p1;
-  // The frame depends on directions only: a tiny or huge triangle is brought to unit size first,
-  // so that the squared norms neither underflow (depths of 1e-164 gave a frame 2e-3 from
-  // orthonormal) nor overflow.
-  const double size = std::max(a.cwiseAbs().maxCoeff(), b.cwiseAbs().maxCoeff());
-  if (!(size > 1e-100 && size < 1e100)) {
+  // The frame depends on the directions of a and b only: a side that is tiny or huge is brought to
+  // unit size first, so that its squared norm neither underflows (depths of 1e-164 gave a frame
+  // 2e-3 from orthonormal) nor overflows.
+  for (Eigen::Vector3d* side : {&a, &b}) {
+    const double size = side->cwiseAbs().maxCoeff();
+    if (size > 1e-100 && size < 1e100) continue;
     if (!(size > 0) || !std::isfinite(size)) return false;
-    a /= size;
-    b /= size;
+    *side /= size;
   }
   const double la = a.norm();
   if (!(la > 0)) return false;

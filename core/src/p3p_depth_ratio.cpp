@@ -18,7 +18,9 @@ class Collector {
     if (!(z > -1) || !(w > -1)) return;
     const double x1 = q_.d12 / std::sqrt(e.u2(z));
     const Polished p = polish_distances(q_, Eigen::Vector3d(x1, x1 + z * x1, x1 + w * x1));
-    if (!(p.X.minCoeff() > 0) || !(p.residual <= tolerance_)) return;
+    // X_i > 0 (Def 1), to the tolerance: an optical centre on a control point leaves its ray
+    // undetermined, and no pose can be checked against it.
+    if (!(p.X.minCoeff() > tolerance_ * p.X.maxCoeff()) || !(p.residual <= tolerance_)) return;
     // Two candidates are one solution when they agree within tolerance or within their estimated
     // errors. Near a double solution those errors are O(sqrt eps): two candidates closer than that
     // are roundings of one solution, not two that double precision can tell apart.

@@ -44,7 +44,7 @@ class FastCollector {
 
   bool add_polished(Eigen::Vector3d X) {
     if (!newton_polish(q_, X, kPolishSteps, kTolerance)) return false;
-    if (!(X.minCoeff() > 0)) return true;
+    if (!(X.minCoeff() > kTolerance * X.maxCoeff())) return true;  // X_i > 0 to the tolerance, as solve_distances
     for (int i = 0; i < out_.count; ++i)
       if ((X - out_.X[i]).cwiseAbs().maxCoeff() <= kCoincident * X.cwiseAbs().maxCoeff()) return false;
     if (out_.count == 4) return false;
