@@ -52,7 +52,7 @@ Outcome<Pose> pose_from_depths(const std::vector<Vec3>& object_points, const std
 }
 
 Pose mirror_pose(const std::array<Vec3, 3>& triangle, const Pose& pose) {
-  const Vec3 n = (triangle[1] - triangle[0]).cross(triangle[2] - triangle[0]).normalized();
+  const Vec3 n = geometry::triangle_normal(triangle[0], triangle[1], triangle[2]);
   const Mat3 H = Mat3::Identity() - 2 * n * n.transpose();
   return Pose{pose.R * H, pose.t + 2 * n.dot(triangle[0]) * (pose.R * n)};
 }

@@ -47,6 +47,15 @@ inline bool triangle_frame(const Eigen::Vector3d& p1, const Eigen::Vector3d& p2,
   return true;
 }
 
+// The unit normal of the triangle's plane, e1 x e2 of its frame (so a tiny or huge triangle does
+// not overflow a cross product: coordinates of 1e94 made the plain one infinite and the reflection
+// across the plane the identity); the plain cross product where the frame fails (collinear points).
+inline Eigen::Vector3d triangle_normal(const Eigen::Vector3d& p1, const Eigen::Vector3d& p2, const Eigen::Vector3d& p3) {
+  Eigen::Matrix3d frame;
+  if (triangle_frame(p1, p2, p3, frame)) return frame.col(2);
+  return (p2 - p1).cross(p3 - p1).normalized();
+}
+
 // (3.5): the rotation R and translation t with P_i = R M_i + t for a triangle M1M2M3 and a congruent
 // triangle P1P2P3, from their frames (Fig. 1); object_frame is triangle_frame(M1, M2, M3) and m1 is
 // M1. Returns false when P1 P2 P3 are collinear to rounding level.

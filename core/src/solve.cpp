@@ -1,5 +1,7 @@
 // Step 4 of the pipeline: pick the route. P3P (n = 3) goes through the depth-ratio solver of
 // Section 5.1; n >= 4 through solve_pnp.cpp.
+#include <Eigen/LU>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -68,7 +70,7 @@ Outcome<Result> solve_p3p(const Normalized& p, const Options& options, Result re
         continue;
       }
       if (options.rotation) result.rotation.solutions.push_back(rotation);
-      if (!(twin.residual <= options.tolerance)) {
+      if (!(twin.residual <= options.tolerance) || !(twin.R.determinant() < 0)) {
         ++twins_dropped;
       } else if (options.orthogonal) {
         const int index = result.orthogonal.count();

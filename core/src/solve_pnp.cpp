@@ -108,7 +108,7 @@ std::vector<Candidate> triple_candidates(const Normalized& p, const std::array<i
 // points reflected across its plane (H M), which is the same camera.
 Pose polish(const Normalized& p, const Candidate& c, const std::array<Vec3, 3>& plane) {
   if (c.det > 0) return refine::refine_pose(p, c.pose).pose;
-  const Vec3 n = (plane[1] - plane[0]).cross(plane[2] - plane[0]).normalized();
+  const Vec3 n = geometry::triangle_normal(plane[0], plane[1], plane[2]);
   const Mat3 H = Mat3::Identity() - 2 * n * n.transpose();
   const Vec3 shift = 2 * n.dot(plane[0]) * n;  // the reflection is M -> H M + shift
   Normalized reflected = p;
