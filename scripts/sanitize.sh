@@ -47,7 +47,8 @@ fi
 
 echo "== sanitize 3/3: every fuzz target for ${seconds}s (build-fuzz/)"
 for target in fuzz_json fuzz_solve fuzz_p3p fuzz_ransac fuzz_conversions; do
-  if bash scripts/fuzz.sh "$target" "$seconds"; then :; else failed+=("$target"); fi
+  # A fixed seed: CI replays the same inputs in the same order (how far it gets depends on speed).
+  if bash scripts/fuzz.sh "$target" "$seconds" -seed=1; then :; else failed+=("$target"); fi
 done
 lap; echo "sanitize: fuzzing done ($took)"
 

@@ -254,9 +254,13 @@ Outcome<Result> coplanar_route(const Normalized& p, const Options& options, Resu
   const Pose polished = refine::refine_pose(p, linear.value).pose;
   std::vector<Candidate> exact;
   if (ray_angle_residual(p.object_points, p.rays, polished.R, polished.t) <= options.tolerance) {
-    // Theorem 5: the reflection across the plane of the points fits them all as well.
+    // Theorem 5: the reflection across the plane of the points fits them all as well, exactly for
+    // exactly coplanar points; within the tolerance it is checked like every solution (a triple
+    // near a line gave a plane 0.29 rad off, found by fuzzing).
     exact.push_back({polished, +1});
-    exact.push_back({mirror_pose(plane, polished), -1});
+    const Pose reflection = mirror_pose(plane, polished);
+    if (ray_angle_residual(p.object_points, p.rays, reflection.R, reflection.t) <= options.tolerance)
+      exact.push_back({reflection, -1});
   }
   fill_sets(p, options, exact, result);
   result.mirror_pair.reset();  // every point is in the plane: the twin is Theorem 5's, not Result 3's
