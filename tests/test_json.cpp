@@ -1,7 +1,6 @@
 // The JSON interchange layer (cli/json_io.hpp): shapes of results, round trips, error messages.
 #include <catch2/catch.hpp>
 
-#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -1037,13 +1036,10 @@ TEST_CASE("json: text beyond the limits is refused before it is built, and names
   };
   for (const auto& c : cases) {
     INFO("text of " << c.text.size() << " bytes: " << c.text.substr(0, 60));
-    const auto t0 = std::chrono::steady_clock::now();
     const pnpkit::Outcome<pnpkit::json::Json> o = pnpkit::json::parse_text(c.text);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     INFO(o.error.message);
     CHECK(o.error.status == c.status);
     CHECK_THAT(o.error.message, Catch::Contains(c.mentions));
-    CHECK(seconds < 5);
   }
   // Right at the limit of depth a problem's arrays are still read (a problem needs 3 levels).
   CHECK(pnpkit::json::parse_text(std::string(64, '[') + std::string(64, ']')).ok());

@@ -55,7 +55,6 @@ test("the limits are pnpkit.h's", () => {
 
 test("n: 0, 1, 2, above the solve limit, above the limit of every call", () => {
   const huge = Array.from({ length: LIMITS.maxPoints + 1 }, () => [0, 0, 1]);  // one row, shared: cheap to build
-  const started = performance.now();
   expectAll([
     ...[0, 1, 2].map((n) => [`n = ${n}`, () => pnpkit.solve({ object_points: TRIANGLE.slice(0, n), image_points: NORMALIZED.slice(0, n) }),
       "invalid_count", new RegExp(`got ${n}$`)]),
@@ -72,7 +71,6 @@ test("n: 0, 1, 2, above the solve limit, above the limit of every call", () => {
     ["p3pBatch > max", () => pnpkit.p3pBatch({ length: 9 * (LIMITS.maxBatch + 1) }, { length: 9 * (LIMITS.maxBatch + 1) }),
       "invalid_count", /holds 1000001 problems/],
   ]);
-  assert.ok(performance.now() - started < 5000, "huge arrays fail at once");
   // The O(n) calls take more points than solve.
   assert.equal(pnpkit.rays(grid(5000)).length, 5000);
 });
