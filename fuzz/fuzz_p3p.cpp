@@ -120,7 +120,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     single_count[i] = count;
 
     // The documented agreement with pnp_solve's rotation solutions, where the problem is well
-    // conditioned (pnp_solve says so) and the geometry well scaled.
+    // conditioned and the geometry well scaled. Well conditioned is a condition number below 1e4,
+    // not merely unflagged: at 1.9e5 (a thin triangle, two solutions close together) the two routes
+    // were found to keep different poses that each fit the rays to 1e-9, which the headers allow.
     if (st == PNP_OK && geometric && !fuzz::skipped("p3p_count")) {
       auto result = std::make_unique<pnp_result_t>();
       std::memset(result.get(), 0, sizeof *result);
@@ -131,7 +133,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       pnp_options_default(&o);
       o.definitions = PNP_DEF_ROTATION;
       const pnp_status_t ss = pnp_solve(&bp, &o, result.get());
-      if (ss == PNP_OK && result->configuration.ill_conditioned == 0 && result->rotation.count != count) {
+      if (ss == PNP_OK && result->configuration.ill_conditioned == 0 && result->configuration.condition_number < 1e4 &&
+          result->rotation.count != count) {
         // Say what differs: each pose's worst ray angle and its smallest |R M_i + t| over the
         // scene's scale (near 0: the optical centre is on a control point), and pnp_solve's notes.
         std::fprintf(stderr, "pnp_p3p poses:\n");
