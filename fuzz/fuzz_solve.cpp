@@ -234,8 +234,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       fuzz::check_orthogonal("pnp_family_pose", R, 1);
       FUZZ_CHECK(fuzz::all_finite(t, 3), "pnp_family_pose: t not finite");
       // Exact only where the rays fit the collinear points: where Def 1's one solution (the
-      // family's distances) was found within the tolerance.
-      if (geometric && options.tolerance <= 1e-9 && result->distance.count == 1) {
+      // family's distances) was found within the tolerance, and the problem is not flagged
+      // (a condition number of 8.6e10 gave 1.1e-6 rad: CI, 2026-12-17).
+      if (geometric && options.tolerance <= 1e-9 && result->distance.count == 1 &&
+          !result->configuration.ill_conditioned) {
         double worst = 0;
         std::size_t where = 0;
         FUZZ_CHECK(fuzz::pose_fits(p, R, t, 1e-6, &worst, &where),

@@ -46,14 +46,11 @@ else
 fi
 
 echo "== sanitize 3/3: every fuzz target for ${seconds}s (build-fuzz/)"
-# One invariant is left out by default: pnp_p3p's count equal to pnp_solve's. Fuzzing still finds
-# edge inputs where the routes keep different poses that each fit the rays (coplanar rays with
-# bearings near 1e147; thin triangles with two close solutions); fuzz/findings/README.md lists
-# them. Every other check of fuzz_p3p (each pose fits its rays, rotations, buffers, the batch)
-# stays. PNPKIT_FUZZ_SKIP= (empty) checks it too.
-export PNPKIT_FUZZ_SKIP=${PNPKIT_FUZZ_SKIP-p3p_count}
+# PNPKIT_FUZZ_SKIP=name,... (empty by default) steps over invariants with open findings; see
+# fuzz/findings/README.md.
 for target in fuzz_json fuzz_solve fuzz_p3p fuzz_ransac fuzz_conversions; do
-  # A fixed seed: CI replays the same inputs in the same order (how far it gets depends on speed).
+  # A fixed seed, though not a fixed sequence: libFuzzer loads the corpus in directory order, and
+  # how far it gets depends on the machine's speed.
   if bash scripts/fuzz.sh "$target" "$seconds" -seed=1; then :; else failed+=("$target"); fi
 done
 lap; echo "sanitize: fuzzing done ($took)"

@@ -83,11 +83,13 @@ Outcome<Result> solve_p3p(const Normalized& p, const Options& options, Result re
     }
     if (options.distance) result.distance.solutions.push_back(detail::make_distance(p, X_all, options.tolerance));
   }
-  if (dropped > 0)
+  if (dropped > 0) {
+    result.configuration.ill_conditioned = true;  // what the note says
     result.configuration.notes.push_back(
         std::to_string(dropped) +
         " candidate solution(s) satisfied (2.1) within tolerance but their poses did not fit the rays within "
         "tolerance: the problem is ill-conditioned there, and they are left out.");
+  }
   if (twins_dropped > 0)
     result.configuration.notes.push_back(
         std::to_string(twins_dropped) +
