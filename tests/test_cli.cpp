@@ -5,15 +5,18 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cctype>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "pnpkit/pnpkit.h"
 #include "pnpkit/version.h"
 
 namespace {
@@ -329,17 +332,96 @@ TEST_CASE("cli: --version and --help", "[cli]") {
   const Run v = run(cli() + " --version");
   REQUIRE_STATUS(v, 0);
   REQUIRE(v.out == std::string("pnpkit ") + PNP_VERSION_STRING + "\n");
+  REQUIRE(v.out == std::string("pnpkit ") + pnp_version() + "\n");  // the library the CLI links agrees
+  REQUIRE(v.err.empty());
 
-  for (const std::string args : {"--help", "solve --help", "construct --help"}) {
+  for (const std::string args : {"--help", "solve --help", "construct --help", "-h", "solve -h", "construct -h"}) {
     INFO("pnpkit " << args);
     const Run h = run(cli() + " " + args);
     REQUIRE_STATUS(h, 0);
     REQUIRE_THAT(h.out, Catch::Contains("Usage"));
+    REQUIRE(h.err.empty());
   }
   REQUIRE_THAT(run(cli() + " --help").out, Catch::Contains("construct"));
   REQUIRE_THAT(run(cli() + " construct --help").out, Catch::Contains("--height"));
   REQUIRE_THAT(run(cli() + " solve --help").out, Catch::Contains("bearings"));
   REQUIRE_THAT(run(cli() + " solve --help").out, Catch::Contains("\"ransac\": {\"inliers\""));
+}
+
+namespace {
+
+// The schema file of schema/, beside examples/.
+Json schema(const std::string& name) {
+  return Json::parse(read_file(fs::path(PNPKIT_EXAMPLES_DIR) / ".." / "schema" / (name + ".schema.json")));
+}
+
+// Whether text has word as a whole word (not inside a longer identifier).
+bool mentions_word(const std::string& text, const std::string& word) {
+  const auto part = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_'; };
+  for (std::size_t at = text.find(word); at != std::string::npos; at = text.find(word, at + 1)) {
+    const std::size_t end = at + word.size();
+    if ((at == 0 || !part(text[at - 1])) && (end == text.size() || !part(text[end]))) return true;
+  }
+  return false;
+}
+
+// Every key that some "properties" of the schema names, at any depth.
+void property_names(const Json& node, std::set<std::string>& out) {
+  if (node.is_object()) {
+    if (node.contains("properties") && node.at("properties").is_object()) {
+      for (auto it = node.at("properties").begin(); it != node.at("properties").end(); ++it) out.insert(it.key());
+    }
+    for (const auto& item : node.items()) property_names(item.value(), out);
+  } else if (node.is_array()) {
+    for (const Json& item : node) property_names(item, out);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("cli: solve --help names every error code, every schema field and the schema files", "[cli]") {
+  const std::string help = run(cli() + " solve --help").out;
+  // From the C ABI, so that a new code fails here until it is documented. PNP_OK is no error.
+  for (int code = 1; code < PNP_STATUS_COUNT; ++code) {
+    const std::string name = pnp_status_name(static_cast<pnp_status_t>(code));
+    INFO("code " << code << ": " << name);
+    REQUIRE(name != "unknown");
+    REQUIRE(mentions_word(help, name));
+  }
+
+  std::set<std::string> result_fields;
+  property_names(schema("result"), result_fields);
+  // The problem's fields, but not construction's own: those are construct --help's.
+  Json problem = schema("problem");
+  const Json construction = problem.at("$defs").at("construction");
+  problem.at("$defs").erase("construction");
+  problem.at("$defs").erase("construct_output");
+  std::set<std::string> problem_fields;
+  property_names(problem, problem_fields);
+  for (const std::string top : {"id", "configuration", "distance", "rotation", "orthogonal", "mirror_pair",
+                                "least_squares", "ransac", "error"}) {
+    REQUIRE(result_fields.count(top) == 1);  // the schema walk found the top-level keys
+  }
+  REQUIRE(problem_fields.count("max_iterations") == 1);
+  REQUIRE(problem_fields.count("skew") == 1);
+  for (const std::set<std::string>* fields : {&result_fields, &problem_fields}) {
+    for (const std::string& field : *fields) {
+      INFO("field " << field);
+      REQUIRE_THAT(help, Catch::Contains("\"" + field + "\""));
+    }
+  }
+  std::set<std::string> construction_fields;
+  property_names(construction, construction_fields);
+  REQUIRE(construction_fields.size() >= 6);
+  const std::string construct_help = run(cli() + " construct --help").out;
+  for (const std::string& field : construction_fields) {
+    INFO("construction field " << field);
+    REQUIRE_THAT(construct_help, Catch::Contains("\"" + field + "\""));
+  }
+
+  REQUIRE_THAT(help, Catch::Contains("schema/problem.schema.json"));
+  REQUIRE_THAT(help, Catch::Contains("schema/result.schema.json"));
+  REQUIRE_THAT(run(cli() + " --help").out, Catch::Contains("schema/"));
 }
 
 TEST_CASE("cli: examples/ransac.jsonl gives the ordinary sets and a ransac object", "[cli]") {
