@@ -203,9 +203,13 @@ Configuration classify(const Normalized& p, const Options& options) {
           "the other two, and all three at most 360 degrees.");
     } else if (volume <= tol) {
       c.rays = RayConfiguration::coplanar;
-      c.notes.push_back(
-          "The image rays are coplanar: the optical centre lies in the plane M1M2M3. The paper assumes it does not "
-          "(Section 2); each rotation solution's mirror twin then has the same optical centre.");
+      // Rays to collinear points always lie in the plane through O and the line: no plane M1M2M3.
+      c.notes.push_back(c.points == PointConfiguration::collinear
+                            ? "The image rays are coplanar, as rays to collinear points always are: they lie in the "
+                              "plane through the optical centre and the line."
+                            : "The image rays are coplanar: the optical centre lies in the plane M1M2M3. The paper "
+                              "assumes it does not (Section 2); each rotation solution's mirror twin then has the "
+                              "same optical centre.");
     }
   }
   return c;
