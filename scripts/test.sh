@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # The README's test command: install the dependencies, then
 #   1. the native build (build/: Release, Ninja, tests on) and its ctest suite;
-#   2. the wasm build and its TypeScript API, tested under Node against the native CLI;
-#   3. the web calculator, built and tested in headless Chromium;
-#   4. scripts/sanitize.sh: the suite under ASan + UBSan, valgrind on the C ABI, the fuzz targets.
+#   2. the Python binding (bindings/python) against that build's library and CLI;
+#   3. the wasm build and its TypeScript API, tested under Node against the native CLI (with the
+#      JSON Schema checks of schema/), then the npm package packed, installed and type-checked;
+#   4. the web calculator, built and tested in headless Chromium;
+#   5. scripts/sanitize.sh: the suite under ASan + UBSan, valgrind on the C ABI, the fuzz targets.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -14,9 +16,13 @@ cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DPNPKIT_BUILD_TESTS=ON 
 cmake --build build
 ctest --test-dir build --output-on-failure -j2
 
+echo "== Python binding (ctypes) against the native build"
+bash scripts/test-python.sh build
+
 echo "== wasm build and TypeScript API tests (Node)"
 npm run build -w wasm
 PNPKIT_CLI="$PWD/build/cli/pnpkit" npm test -w wasm
+bash scripts/npm-pack-test.sh
 
 echo "== web calculator: build and browser tests (headless Chromium)"
 npm run typecheck -w web
