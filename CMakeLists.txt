@@ -16,6 +16,15 @@ option(PNPKIT_BUILD_CLI "Build the pnpkit command-line tool" ON)
 option(PNPKIT_BUILD_BENCH "Build the benchmarks in bench/" OFF)
 option(PNPKIT_SANITIZE "Build everything with ASan and UBSan (scripts/sanitize.sh)" OFF)
 option(PNPKIT_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; scripts/fuzz.sh)" OFF)
+# The wasm build ships through npm (wasm/), not cmake --install.
+if(PROJECT_IS_TOP_LEVEL AND NOT EMSCRIPTEN)
+  set(_pnpkit_install_default ON)
+else()
+  set(_pnpkit_install_default OFF)
+endif()
+option(PNPKIT_INSTALL "Install the libraries, headers, CMake and pkg-config files, and the CLI"
+  ${_pnpkit_install_default})
+include(GNUInstallDirs)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -55,4 +64,38 @@ if(PNPKIT_BUILD_BENCH)
 endif()
 if(PNPKIT_BUILD_FUZZ)
   add_subdirectory(fuzz)
+endif()
+
+if(PNPKIT_INSTALL)
+  include(CMakePackageConfigHelpers)
+  set(PNPKIT_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/pnpkit)
+  # Two export sets: pnpkit::pnpkit needs nothing, pnpkit::static needs Eigen (cmake/pnpkitConfig.cmake.in).
+  install(EXPORT pnpkitTargets NAMESPACE pnpkit:: DESTINATION ${PNPKIT_CMAKE_DIR})
+  install(EXPORT pnpkitStaticTargets NAMESPACE pnpkit:: DESTINATION ${PNPKIT_CMAKE_DIR})
+  configure_package_config_file(cmake/pnpkitConfig.cmake.in ${PROJECT_BINARY_DIR}/pnpkitConfig.cmake
+    INSTALL_DESTINATION ${PNPKIT_CMAKE_DIR})
+  # Same major version, as the SOVERSION says (core/CMakeLists.txt).
+  write_basic_package_version_file(${PROJECT_BINARY_DIR}/pnpkitConfigVersion.cmake
+    COMPATIBILITY SameMajorVersion)
+  install(FILES ${PROJECT_BINARY_DIR}/pnpkitConfig.cmake ${PROJECT_BINARY_DIR}/pnpkitConfigVersion.cmake
+    DESTINATION ${PNPKIT_CMAKE_DIR})
+
+  # pnpkit.pc finds its prefix from its own place (${pcfiledir}), so the tree stays relocatable,
+  # as the CMake package is, and `cmake --install --prefix` needs no reconfigure.
+  foreach(dir LIBDIR INCLUDEDIR)
+    if(IS_ABSOLUTE "${CMAKE_INSTALL_${dir}}")
+      set(PNPKIT_PC_${dir} "${CMAKE_INSTALL_${dir}}")
+    else()
+      set(PNPKIT_PC_${dir} "\${prefix}/${CMAKE_INSTALL_${dir}}")
+    endif()
+  endforeach()
+  if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}")
+    set(PNPKIT_PC_PREFIX "${CMAKE_INSTALL_PREFIX}")
+  else()
+    file(RELATIVE_PATH _pnpkit_up "/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/")  # "../..", maybe with a /
+    string(REGEX REPLACE "/$" "" _pnpkit_up "${_pnpkit_up}")
+    set(PNPKIT_PC_PREFIX "\${pcfiledir}/${_pnpkit_up}")
+  endif()
+  configure_file(cmake/pnpkit.pc.in ${PROJECT_BINARY_DIR}/pnpkit.pc @ONLY)
+  install(FILES ${PROJECT_BINARY_DIR}/pnpkit.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 endif()

@@ -10,3 +10,8 @@ add_executable(pnpkit_cli main.cpp)
 target_link_libraries(pnpkit_cli PRIVATE pnpkit_json)
 target_compile_options(pnpkit_cli PRIVATE ${PNPKIT_WARNINGS} -ffp-contract=off)
 set_target_properties(pnpkit_cli PROPERTIES OUTPUT_NAME pnpkit)
+
+# A user tool: installed with the library. It links the static library, so it needs no rpath.
+if(PNPKIT_INSTALL AND PNPKIT_BUILD_CLI)
+  install(TARGETS pnpkit_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
