@@ -8,7 +8,7 @@
 set -euo pipefail
 
 packages=(cmake ninja-build g++ libeigen3-dev catch2 nlohmann-json3-dev emscripten chromium
-  clang-14 libclang-rt-14-dev valgrind python3 python3-venv "$@")
+  clang-14 libclang-rt-14-dev valgrind python3 python3-venv pkg-config doxygen "$@")
 # Node.js and npm come with these machines; a bare Debian gets its own.
 if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then packages+=(nodejs npm); fi
 
