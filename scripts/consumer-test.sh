@@ -6,8 +6,8 @@
 #   1. CMake: find_package(pnpkit CONFIG REQUIRED); C on pnpkit::pnpkit and on pnpkit::static, C++
 #      on pnpkit::static; COMPONENTS shared must be found without Eigen, the default must not be;
 #   2. pkg-config: C on the shared library (--cflags --libs), and statically (--static, -static).
-# Each consumer solves a P3P problem and checks the pose and pnp_version(). Exits non-zero on the
-# first failure.
+# Each consumer solves a P3P problem and checks the pose and pnp_version(); then the README's C
+# first solve is built through pkg-config and run. Exits non-zero on the first failure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -97,5 +97,15 @@ LD_LIBRARY_PATH=$libdir "$work/pc_shared" || fail "pc_shared (pkg-config) exited
 # shellcheck disable=SC2046
 cc "${cflags[@]}" -static tests/consumer/consumer.c $(pkg-config --static --cflags --libs pnpkit) -o "$work/pc_static"
 "$work/pc_static" || fail "pc_static (pkg-config --static) exited with $?"
+
+step "the README's first solve in C"
+# The C block after "where `first.c` is" in README.md, built as the README says.
+awk '/^where `first.c` is/ {f = 1; next} f && /^```c$/ {p = 1; next} p && /^```$/ {exit} p' README.md >"$work/first.c"
+[ -s "$work/first.c" ] || fail "no C first solve found in README.md"
+# shellcheck disable=SC2046
+cc -std=c99 -Wall -Wextra -Wpedantic -Werror "$work/first.c" $(pkg-config --cflags --libs pnpkit) -o "$work/first"
+first=$(LD_LIBRARY_PATH=$libdir "$work/first") || fail "README's first.c exited with $?"
+[ "$(grep -c ', case i' <<<"$first")" -eq 4 ] || fail "README's first.c printed other than 4 solutions:
+$first"
 
 echo "consumer-test: ok (pnpkit $version installed to $lib, used from CMake and pkg-config)"
