@@ -161,7 +161,7 @@ typedef struct pnp_configuration_t {
   double condition_number;   /**< the largest condition number met on the route (1 is perfect); 0 where
                                 none was computed */
   size_t triple[3];          /**< n >= 4: the three points (0-based) whose P3P solutions were the
-                                candidates, and whose case p3p_case is; {0, 1, 2} for n = 3 */
+                                candidates; {0, 1, 2} for n = 3. p3p_case is that of M1 M2 M3 */
 } pnp_configuration_t;
 
 /** One solution: a Def 1 solution (distances), a pose (Def 2 or 3) or a least-squares pose. */
