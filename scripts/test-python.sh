@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# The Python bindings (bindings/python) against a native build: a venv in build-python/venv
-# (made once, then reused), the package and its [test] extra installed into it from the source,
-# then pytest with PNPKIT_LIBRARY and PNPKIT_CLI pointing at the build's libpnpkit.so and CLI.
+# The Python bindings (bindings/python) against a native build: the venv of scripts/python-venv.sh
+# (build-python/venv, the package installed from the source), then pytest with PNPKIT_LIBRARY and
+# PNPKIT_CLI pointing at the build's libpnpkit.so and CLI.
 # Usage: scripts/test-python.sh [BUILD_DIR]   (default build/; build it first with cmake)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -16,20 +16,8 @@ for f in "$lib" "$cli"; do
   fi
 done
 
-python="${PYTHON:-python3}"
+bash scripts/python-venv.sh
 venv=build-python/venv
-if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -m pip --version >/dev/null 2>&1; then
-  rm -rf "$venv"
-  if ! "$python" -m venv "$venv"; then
-    rm -rf "$venv"
-    echo "test-python: '$python -m venv' failed. On Debian: apt-get install python3-venv" >&2
-    exit 1
-  fi
-fi
-
-# pip reinstalls a package from a directory every time, so the tests never see stale code; the
-# dependencies (numpy, pytest) are fetched only when missing.
-"$venv/bin/python" -m pip install --quiet --disable-pip-version-check "./bindings/python[test]"
 
 PNPKIT_LIBRARY="$(realpath "$lib")" PNPKIT_CLI="$(realpath "$cli")" \
   "$venv/bin/python" -m pytest -q -p no:cacheprovider bindings/python/tests
