@@ -98,4 +98,6 @@ if(PNPKIT_INSTALL)
   endif()
   configure_file(cmake/pnpkit.pc.in ${PROJECT_BINARY_DIR}/pnpkit.pc @ONLY)
   install(FILES ${PROJECT_BINARY_DIR}/pnpkit.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+  # The JSON Schemas of what the installed CLI reads and writes.
+  install(FILES schema/problem.schema.json schema/result.schema.json DESTINATION ${CMAKE_INSTALL_DATADIR}/pnpkit/schema)
 endif()

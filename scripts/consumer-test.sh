@@ -43,7 +43,8 @@ expected=$(printf '%s\n' bin/pnpkit include/pnpkit/pnpkit.h include/pnpkit/pnpki
   "$lib/libpnpkit.a" "$lib/libpnpkit.so" "$lib/libpnpkit.so.$major" "$lib/libpnpkit.so.$version" \
   "$lib/pkgconfig/pnpkit.pc" "$lib/cmake/pnpkit/pnpkitConfig.cmake" "$lib/cmake/pnpkit/pnpkitConfigVersion.cmake" \
   "$lib/cmake/pnpkit/pnpkitTargets.cmake" "$lib/cmake/pnpkit/pnpkitTargets-release.cmake" \
-  "$lib/cmake/pnpkit/pnpkitStaticTargets.cmake" "$lib/cmake/pnpkit/pnpkitStaticTargets-release.cmake" | sort)
+  "$lib/cmake/pnpkit/pnpkitStaticTargets.cmake" "$lib/cmake/pnpkit/pnpkitStaticTargets-release.cmake" \
+  share/pnpkit/schema/problem.schema.json share/pnpkit/schema/result.schema.json | sort)
 installed=$(cd "$prefix" && find . -type f -o -type l | sed 's|^\./||' | sort)
 # Exactly these: no tests, fuzzers, benchmarks or JSON layer.
 [ "$installed" = "$expected" ] || fail "installed files differ from the expected ones:
