@@ -61,12 +61,12 @@ def main():
 
     R = np.zeros(9 * _abi.PNP_P3P_MAX_POSES)
     t = np.zeros(3 * _abi.PNP_P3P_MAX_POSES)
-    count = ctypes.c_size_t()
+    R_out, t_out, count = _api._ptr(R), _api._ptr(t), ctypes.c_size_t()
     bare_p3p_inputs = [(_api._ptr(np.ascontiguousarray(Mi)), _api._ptr(np.ascontiguousarray(b)), Mi, b)
                        for Mi, b in zip(M, bearings)]
 
     def bare_p3p(item):
-        assert lib.pnp_p3p(item[0], item[1], _api._ptr(R), _api._ptr(t), ctypes.byref(count)) == 0
+        assert lib.pnp_p3p(item[0], item[1], R_out, t_out, ctypes.byref(count)) == 0
 
     indices = range(len(problems))
     M_all, b_all = np.stack(M), np.stack(bearings)
@@ -77,15 +77,15 @@ def main():
         ("pnpkit.p3p", per_call(lambda i: pnpkit.p3p(M[i], bearings[i]), indices)),
         ("pnpkit.p3p_batch, per problem", per_call(lambda _: pnpkit.p3p_batch(M_all, b_all), [0]) / len(problems)),
     ]
-    # The binding must not change an answer: the poses of both P3P routes agree with solve's count.
+    # The binding must not change an answer: the single and the batch call give the same counts.
     batch = pnpkit.p3p_batch(M_all, b_all)
     for i in range(0, len(problems), max(1, len(problems) // 50)):
         assert len(pnpkit.p3p(M[i], bearings[i])) == batch["counts"][i]
 
     print(f"Python binding, {len(problems)} P3P problems (seed 1), pnpkit {pnpkit.version()}, "
           f"Python {sys.version.split()[0]}, numpy {np.__version__}")
-    print(f"| call | us per call | / bare C call |")
-    print(f"|---|---|---|")
+    print("| call | us per call | / bare C call |")
+    print("|---|---|---|")
     bare = {"pnpkit.solve": rows[0][1], "pnpkit.p3p": rows[2][1], "pnpkit.p3p_batch, per problem": rows[2][1]}
     for name, us in rows:
         ratio = f"{us / bare[name]:.2f}" if name in bare else "1"
