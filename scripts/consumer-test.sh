@@ -5,7 +5,8 @@
 # builds and runs tests/consumer/ against that prefix only:
 #   1. CMake: find_package(pnpkit CONFIG REQUIRED); C on pnpkit::pnpkit and on pnpkit::static, C++
 #      on pnpkit::static; COMPONENTS shared must be found without Eigen, the default must not be;
-#   2. pkg-config: C on the shared library (--cflags --libs), and statically (--static, -static).
+#   2. pkg-config: C on the shared library (pnpkit: --cflags --libs), and statically (--static,
+#      -static); C++ through pnpkit-cpp (the static library and Eigen).
 # Each consumer solves a P3P problem and checks the pose and pnp_version(); then the README's C
 # first solve is built through pkg-config and run. Exits non-zero on the first failure.
 set -euo pipefail
@@ -41,7 +42,7 @@ libdir=$(dirname "$pcdir")
 lib=${libdir#"$prefix"/}
 expected=$(printf '%s\n' bin/pnpkit include/pnpkit/pnpkit.h include/pnpkit/pnpkit.hpp include/pnpkit/version.h \
   "$lib/libpnpkit.a" "$lib/libpnpkit.so" "$lib/libpnpkit.so.$major" "$lib/libpnpkit.so.$version" \
-  "$lib/pkgconfig/pnpkit.pc" "$lib/cmake/pnpkit/pnpkitConfig.cmake" "$lib/cmake/pnpkit/pnpkitConfigVersion.cmake" \
+  "$lib/pkgconfig/pnpkit.pc" "$lib/pkgconfig/pnpkit-cpp.pc" "$lib/cmake/pnpkit/pnpkitConfig.cmake" "$lib/cmake/pnpkit/pnpkitConfigVersion.cmake" \
   "$lib/cmake/pnpkit/pnpkitTargets.cmake" "$lib/cmake/pnpkit/pnpkitTargets-release.cmake" \
   "$lib/cmake/pnpkit/pnpkitStaticTargets.cmake" "$lib/cmake/pnpkit/pnpkitStaticTargets-release.cmake" \
   share/pnpkit/schema/problem.schema.json share/pnpkit/schema/result.schema.json | sort)
@@ -98,6 +99,14 @@ LD_LIBRARY_PATH=$libdir "$work/pc_shared" || fail "pc_shared (pkg-config) exited
 # shellcheck disable=SC2046
 cc "${cflags[@]}" -static tests/consumer/consumer.c $(pkg-config --static --cflags --libs pnpkit) -o "$work/pc_static"
 "$work/pc_static" || fail "pc_static (pkg-config --static) exited with $?"
+# The C ABI needs no Eigen; the C++ API does, and links the static library.
+[ -z "$(pkg-config --print-requires --print-requires-private pnpkit)" ] || fail "pnpkit.pc requires another package"
+[ "$(pkg-config --modversion pnpkit-cpp)" = "$version" ] || fail "pkg-config --modversion pnpkit-cpp is not $version"
+# shellcheck disable=SC2046
+c++ -std=c++17 -Wall -Wextra -Wpedantic -Werror tests/consumer/consumer.cpp $(pkg-config --cflags --libs pnpkit-cpp) \
+  -o "$work/pc_cpp"
+if ldd "$work/pc_cpp" | grep -q libpnpkit; then fail "pc_cpp (pnpkit-cpp.pc) loads libpnpkit.so"; fi
+"$work/pc_cpp" || fail "pc_cpp (pkg-config pnpkit-cpp) exited with $?"
 
 step "the README's first solve in C"
 # The C block after "where `first.c` is" in README.md, built as the README says.
