@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # Installs what the build needs on a fresh Debian 12 machine: the native toolchain and libraries,
-# Emscripten for the wasm build, Chromium for the browser tests, python3-venv for the Python
-# binding's tests (numpy and pytest come from PyPI, into build-python/venv), and the npm
-# packages of package-lock.json. Quick when everything is present: apt-get runs only when a package is
-# missing, and `npm ci` only when node_modules does not match the lock file.
+# Emscripten for the wasm build, Chromium for the browser tests, Python with numpy and pytest for
+# the Python binding's tests (no PyPI: scripts/python-venv.sh), pkg-config and doxygen, and the
+# npm packages of package-lock.json. Quick when everything is present: apt-get runs only when a
+# package is missing, and `npm ci` only when node_modules does not match the lock file.
 # Arguments are more Debian packages to install the same way (scripts/bench.sh adds libopencv-dev).
 set -euo pipefail
 
 packages=(cmake ninja-build g++ libeigen3-dev catch2 nlohmann-json3-dev emscripten chromium
-  clang-14 libclang-rt-14-dev valgrind python3 python3-venv pkg-config doxygen "$@")
+  clang-14 libclang-rt-14-dev valgrind python3 python3-venv
+  python3-numpy python3-pytest python3-setuptools python3-wheel pkg-config doxygen "$@")
 # Node.js and npm come with these machines; a bare Debian gets its own.
 if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then packages+=(nodejs npm); fi
 
